@@ -1,5 +1,5 @@
-"""Shared test configuration: hypothesis profiles sized for a 2-core CI machine, and a way to
-run the fuzzyrules CLI in-process."""
+"""Shared test configuration: hypothesis profiles (exploring locally, deterministic in CI) and
+a way to run the fuzzyrules CLI in-process."""
 
 from __future__ import annotations
 
@@ -15,10 +15,15 @@ from fuzzyrules.cli import main
 ROOT = Path(__file__).resolve().parents[1]
 RULEBASES = ROOT / "rulebases"
 
-settings.register_profile("ci", max_examples=60, deadline=None,
-                          suppress_health_check=[HealthCheck.too_slow])
+# "dev" explores: a new random search each run, failures kept in .hypothesis/ and replayed.
+# "ci" is deterministic: the same examples on every run and no example database, so a run on a
+# clean clone cannot fail on something another run found. .ci/run selects it; so does CI=true.
+_SIZED = {"max_examples": 60, "deadline": None, "suppress_health_check": [HealthCheck.too_slow]}
+settings.register_profile("dev", **_SIZED)
+settings.register_profile("ci", **_SIZED, derandomize=True, database=None, print_blob=True)
 settings.register_profile("thorough", max_examples=1000, deadline=None)
-settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI")
+                                                              else "dev"))
 
 
 def run_cli(*argv: str, stdin: str | None = None) -> tuple[int, str, str]:

@@ -48,8 +48,10 @@ def theirs(family: str, x: np.ndarray, params: tuple[float, ...]) -> np.ndarray:
 
 def agree(family: str, x: np.ndarray, params: tuple[float, ...]) -> None:
     mine, reference = ours(family, x, params), theirs(family, x, params)
-    if family == "semi_ellipse":  # FuzzyLite's sqrt of -1e-17 at the ends is NaN; ours is 0
-        reference = np.where(np.isnan(reference) & np.isfinite(x), mine, reference)
+    if family in ("arc", "semi_ellipse"):
+        # At a circle's foot FuzzyLite takes the sqrt of a rounding residue such as -1e-17 and
+        # returns NaN; the curve meets the axis there, so the right value is 0, and ours must be.
+        reference = np.where(np.isnan(reference) & np.isfinite(x), 0.0, reference)
     if family == "constant":  # FuzzyLite's Constant ignores x, even NaN; ours propagates NaN
         reference = np.where(np.isnan(x), np.nan, reference)
     # at the feet of a circle, sqrt turns the last bit of rounding into 1e-8
@@ -90,6 +92,17 @@ def test_falling_and_degenerate_shapes_agree() -> None:
                            ("pi_shape", (0.1, 0.4, 0.4, 0.8)), ("sigmoid_difference",
                                                                 (0.6, -10, -20, 0.2))]:
         agree(family, x, params)
+
+
+@pytest.mark.parametrize(("family", "params"), [
+    ("arc", (0.9084668072291711, 0.12299753357151125)),  # FuzzyLite: NaN at x == start
+    ("arc", (0.12299753357151125, 0.9084668072291711)),
+    ("semi_ellipse", (0.12299753357151125, 0.9084668072291711)),
+])
+def test_a_circle_is_zero_at_its_foot(family: str, params: tuple[float, float]) -> None:
+    start = params[0]
+    assert ours(family, np.array([start]), params)[0] == pytest.approx(0.0, abs=1e-7)
+    agree(family, np.array([start, params[1]]), params)
 
 
 @pytest.mark.parametrize(("family", "params", "message"), [
