@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import os
-from pathlib import Path
+import stat
 
 from . import formats, semantics, syntax
 from .errors import Diagnostic, RuleBaseError
 from .model import RuleBase
 
-__all__ = ["dump", "load", "loads", "read_text"]
+__all__ = ["TooLarge", "dump", "load", "loads", "read_bounded", "read_text"]
 
 
 def loads(text: str, *, path: str = "<string>") -> RuleBase:
@@ -33,18 +33,16 @@ def dump(rule_base: RuleBase, path: str | os.PathLike[str]) -> None:
 
 def read_text(path: str) -> str:
     """A rule file's text, or a `RuleBaseError` (FR000) saying why it cannot be read."""
-    file = Path(path)
     try:
-        if file.is_dir():
-            raise _unreadable(path, "is a directory, not a rule file")
-        data = file.read_bytes()
+        data = read_bounded(path, syntax.MAX_SOURCE_CHARS)
     except FileNotFoundError:
         raise _unreadable(path, "no such file") from None
+    except IsADirectoryError:
+        raise _unreadable(path, "is a directory, not a rule file") from None
+    except TooLarge as exc:
+        raise _unreadable(path, f"file too large: {exc}") from None
     except OSError as exc:
-        raise _unreadable(path, exc.strerror or "cannot be read") from None
-    if len(data) > syntax.MAX_SOURCE_CHARS:
-        raise _unreadable(path, f"file too large: {len(data):,} bytes, the limit is "
-                          f"{syntax.MAX_SOURCE_CHARS:,}")
+        raise _unreadable(path, exc.strerror or str(exc)) from None
     if b"\0" in data:
         raise _unreadable(path, "binary file (contains NUL bytes), not rule text")
     try:
@@ -55,6 +53,33 @@ def read_text(path: str) -> str:
         raise RuleBaseError([Diagnostic(path, line, column, line, column + 1, "FR004",
                                         f"not UTF-8 text: byte 0x{data[exc.start]:02x}")]) \
             from None
+
+
+class TooLarge(OSError):
+    """A file over the size a reader accepts; the message gives its size and the limit."""
+
+
+def read_bounded(path: str, limit: int) -> bytes:
+    """At most ``limit`` bytes of a regular file, else an `OSError` (`TooLarge` when the file
+    is larger). The file is opened without blocking and checked before any read, so a FIFO
+    cannot hang and /dev/zero cannot exhaust memory; one byte more than the limit is read in
+    case the file grew since the check."""
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0))
+    try:
+        info = os.fstat(fd)
+        if stat.S_ISDIR(info.st_mode):
+            raise IsADirectoryError(path)
+        if not stat.S_ISREG(info.st_mode):
+            raise OSError("not a regular file (a device, FIFO or socket)")
+        if info.st_size > limit:
+            raise TooLarge(f"{info.st_size:,} bytes, the limit is {limit:,}")
+        with os.fdopen(fd, "rb", closefd=False) as f:
+            data = f.read(limit + 1)
+    finally:
+        os.close(fd)
+    if len(data) > limit:
+        raise TooLarge(f"more than {limit:,} bytes, the limit is {limit:,}")
+    return data
 
 
 def _unreadable(path: str, why: str) -> RuleBaseError:
