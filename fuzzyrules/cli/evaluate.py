@@ -15,10 +15,14 @@ import numpy as np
 
 from ..engine import Engine, Explanation
 from ..errors import InputError
-from ..loading import load
+from ..loading import TooLarge, load, read_bounded
 from .common import EXIT_OK, UsageError
 
 __all__ = ["register"]
+
+# A CSV file is read whole, as rows of Python strings some ten times its size: past this,
+# that is gigabytes. Split a larger file.
+MAX_CSV_BYTES = 100_000_000
 
 
 def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -41,23 +45,25 @@ def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> N
 
 
 def _assignments(pairs: Sequence[str]) -> dict[str, float]:
+    """The NAME=VALUE pairs; a name given twice is a usage error, not a silent last wins."""
     values: dict[str, float] = {}
     for pair in pairs:
         name, sep, text = pair.partition("=")
-        if not sep or not name.strip():
+        name = name.strip()
+        if not sep or not name:
             raise UsageError(f"expected NAME=VALUE, found '{pair}'")
+        if name in values:
+            raise UsageError(f"input '{name}' is given more than once")
         try:
-            value = float(text)
+            values[name] = float(text)
         except ValueError:
-            raise InputError("FR507", f"input '{name.strip()}': '{text}' is not a number") \
-                from None
-        values[name.strip()] = value
+            raise InputError("FR507", f"input '{name}': '{text}' is not a number") from None
     return values
 
 
 def _eval(args: argparse.Namespace) -> int:
-    engine = load(args.path).compile()
     fixed = _assignments(args.assignments)
+    engine = load(args.path).compile()
     if args.csv is not None:
         return _eval_csv(engine, fixed, args)
     outputs = engine.evaluate(**fixed)
@@ -107,8 +113,7 @@ def _explanation_json(explanation: Explanation) -> list[dict[str, Any]]:
 
 
 def _eval_csv(engine: Engine, fixed: dict[str, float], args: argparse.Namespace) -> int:
-    text = sys.stdin.read() if args.csv == "-" else _read_csv_text(args.csv)
-    rows = list(csv.reader(io.StringIO(text)))
+    rows = _rows(_stdin_text() if args.csv == "-" else _read_csv_text(args.csv), args.csv)
     if not rows:
         raise InputError("FR508", f"{args.csv}: empty CSV file; expected a header of inputs")
     header = [h.strip() for h in rows[0]]
@@ -133,12 +138,33 @@ def _eval_csv(engine: Engine, fixed: dict[str, float], args: argparse.Namespace)
     return EXIT_OK
 
 
+def _rows(text: str, path: str) -> list[list[str]]:
+    """The CSV rows; malformed CSV (a bare CR in an unquoted field, a NUL, a field over the
+    csv module's limit) is an `InputError` naming the file and line."""
+    reader = csv.reader(io.StringIO(text))
+    try:
+        return list(reader)
+    except csv.Error as exc:
+        why = str(exc).split(" - ")[0]  # drop the csv module's advice to the programmer
+        raise InputError("FR508", f"{path}:{reader.line_num}: not valid CSV: {why}") from None
+
+
+def _stdin_text() -> str:
+    text = sys.stdin.read(MAX_CSV_BYTES + 1)
+    if len(text) > MAX_CSV_BYTES:
+        raise InputError("FR508", f"CSV on stdin is too large: the limit is "
+                         f"{MAX_CSV_BYTES:,} characters")
+    return text
+
+
 def _read_csv_text(path: str) -> str:
     try:
-        with open(path, encoding="utf-8-sig", newline="") as f:
-            return f.read()
+        return read_bounded(path, MAX_CSV_BYTES).decode("utf-8-sig")
+    except TooLarge as exc:
+        raise InputError("FR508", f"CSV file {path} is too large: {exc}") from None
     except OSError as exc:
-        raise InputError("FR508", f"cannot read CSV file {path}: {exc.strerror}") from None
+        raise InputError("FR508", f"cannot read CSV file {path}: {exc.strerror or exc}") \
+            from None
     except UnicodeDecodeError:
         raise InputError("FR508", f"CSV file {path} is not UTF-8 text") from None
 
