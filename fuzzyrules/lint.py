@@ -69,7 +69,8 @@ def lint_paths(paths: Iterable[str], options: LintOptions | None = None) -> list
 
 
 def rule_files(paths: Iterable[str]) -> list[str]:
-    """Files as given; folders as their ``*.rules`` files, recursively, hidden folders skipped."""
+    """Files as given (a missing one too: reading it says so); folders as their ``*.rules``
+    files, recursively, hidden folders skipped."""
     found: list[str] = []
     for path in paths:
         if not os.path.isdir(path):

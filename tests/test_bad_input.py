@@ -56,7 +56,9 @@ CASES = [
      "FR503 input 'obstacle' is inf"),
     (["fuzzyrules", "eval", REWARD, "--csv", "{points.csv}"], 1, "expected a number"),
     (["fuzzyrules", "eval", REWARD, "--frobnicate"], 2, "unrecognized arguments"),
-    (["fuzzyrules", "lint", "{missing}"], 2, "missing"),
+    (["fuzzyrules", "lint", "{missing}"], 1, "missing.rules:1:1: FR000 no such file"),
+    (["fuzzyrules", "check", "{missing}"], 1, "missing.rules:1:1: FR000 no such file"),
+    (["fuzzyrules", "fmt", "{missing}"], 1, "missing.rules:1:1: FR000 no such file"),
     (["fuzzyrules", "lint", "{binary.rules}"], 1, "FR000"),
     # robot-nav
     (["robot-nav"], 2, "the following arguments are required"),

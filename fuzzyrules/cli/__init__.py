@@ -1,6 +1,7 @@
 """The ``fuzzyrules`` console script; this package is the only code that prints or exits.
 
-Exit codes: 0 success, 1 a bad rule file, bad input or findings, 2 a usage error.
+Exit codes: 0 success, 1 a bad rule file, bad input (a file that is missing or cannot be read
+or written included) or findings, 2 a usage error; anything unexpected is one line and exit 1.
 Each subcommand is one module with a ``register(subparsers)`` function.
 """
 
@@ -15,7 +16,7 @@ from typing import TextIO
 from .. import __version__
 from ..errors import FuzzyRulesError, InputError, RuleBaseError
 from . import check, convert, evaluate, fmt, lint, plot
-from .common import EXIT_FAILED, EXIT_USAGE, UsageError
+from .common import EXIT_FAILED, EXIT_USAGE, FileError, UsageError
 
 __all__ = ["main", "run"]
 
@@ -58,8 +59,21 @@ def main(argv: Sequence[str] | None = None, *, stdout: TextIO | None = None,
     except UsageError as exc:
         print(f"fuzzyrules {args.command}: error: {exc}", file=err)
         return EXIT_USAGE
+    except FileError as exc:
+        print(exc, file=err)
+        return EXIT_FAILED
     except KeyboardInterrupt:
         return 130
+    except Exception as exc:  # a bug: one line to report, never a traceback
+        print(f"fuzzyrules {args.command}: {internal_error(exc)}", file=err)
+        return EXIT_FAILED
+
+
+def internal_error(exc: Exception) -> str:
+    """An unexpected exception as one line, with what to do about it."""
+    message = " ".join(str(exc).split())
+    what = f"{type(exc).__name__}: {message}" if message else type(exc).__name__
+    return f"internal error: {what} (please report this with the input that caused it)"
 
 
 def run() -> None:

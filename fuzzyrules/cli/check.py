@@ -14,10 +14,10 @@ from dataclasses import dataclass
 from ..coverage import DEFAULT_SAMPLES, DEFAULT_THRESHOLD, Coverage, coverage_by_output
 from ..errors import Diagnostic, RuleBaseError, render
 from ..expectations import check_expectations, expected_coverage
-from ..lint import LintOptions, lint_text
+from ..lint import LintOptions, lint_text, rule_files
 from ..loading import loads, read_text
 from ..model import RuleBase
-from .common import EXIT_FAILED, EXIT_OK, check_coverage_options, existing_rule_files
+from .common import EXIT_FAILED, EXIT_OK, check_coverage_options
 
 __all__ = ["register"]
 
@@ -54,7 +54,7 @@ class _Result:
 
 def _check(args: argparse.Namespace) -> int:
     check_coverage_options(args)
-    files = existing_rule_files(args.paths)
+    files = rule_files(args.paths)
     if not files:
         print("fuzzyrules check: no *.rules files found", file=args.stderr)
         return EXIT_OK

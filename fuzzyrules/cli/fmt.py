@@ -15,8 +15,9 @@ from pathlib import Path
 
 from ..errors import FuzzyRulesError, RuleBaseError
 from ..formatter import format_text
+from ..lint import rule_files
 from ..loading import read_text
-from .common import EXIT_FAILED, EXIT_OK, UsageError, existing_rule_files
+from .common import EXIT_FAILED, EXIT_OK, UsageError
 
 __all__ = ["register"]
 
@@ -40,7 +41,7 @@ def _fmt(args: argparse.Namespace) -> int:
     if args.paths == ["-"]:
         return _stdin(args)
     changed = unchanged = broken = 0
-    for path in existing_rule_files(args.paths):
+    for path in rule_files(args.paths):
         try:
             text = read_text(path)
             formatted = format_text(text, path)

@@ -19,9 +19,9 @@ from .. import __version__
 from ..codes import CODES
 from ..coverage import DEFAULT_SAMPLES, DEFAULT_THRESHOLD
 from ..errors import Diagnostic, Severity, render
-from ..lint import LintOptions, Report, code_severity, lint_paths
+from ..lint import LintOptions, Report, code_severity, lint_paths, rule_files
 from ..lint_registry import CHECKS
-from .common import EXIT_FAILED, EXIT_OK, UsageError, check_coverage_options, existing_rule_files
+from .common import EXIT_FAILED, EXIT_OK, UsageError, check_coverage_options
 
 __all__ = ["register"]
 
@@ -75,7 +75,7 @@ def _options(args: argparse.Namespace) -> LintOptions:
 
 def _lint(args: argparse.Namespace) -> int:
     options = _options(args)
-    files = existing_rule_files(args.paths)
+    files = rule_files(args.paths)
     if not files:
         print("fuzzyrules lint: no *.rules files found", file=args.stderr)
         return EXIT_OK

@@ -155,7 +155,6 @@ def test_fr320_is_a_check_code() -> None:
 
 
 @pytest.mark.parametrize(("argv", "message"), [
-    (["missing.rules"], "no such file or folder: missing.rules"),
     (["--coverage-threshold", "2", "x"], "--coverage-threshold must lie in [0, 1], found 2"),
     (["--samples", "0", "x"], "--samples must lie in [1, 1000000], found 0"),
 ])

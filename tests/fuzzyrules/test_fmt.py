@@ -188,7 +188,6 @@ def test_fmt_reports_a_file_that_does_not_parse_and_leaves_it(tmp_path: Path) ->
 
 
 @pytest.mark.parametrize(("argv", "message"), [
-    (["missing.rules"], "fuzzyrules fmt: error: no such file or folder: missing.rules\n"),
     (["-", "x.rules"], "fuzzyrules fmt: error: '-' (stdin) cannot be combined with other "
                        "paths\n"),
 ])

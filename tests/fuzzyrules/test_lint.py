@@ -323,7 +323,6 @@ def test_sarif_format(noisy: str) -> None:
 
 
 @pytest.mark.parametrize(("argv", "message"), [
-    (["missing.rules"], "fuzzyrules lint: error: no such file or folder: missing.rules"),
     (["clean.rules", "--select", "FX1"], "--select: no lint code starts with 'FX1'"),
     (["clean.rules", "--coverage-threshold", "2"], "--coverage-threshold must lie in [0, 1]"),
     (["clean.rules", "--samples", "0"], "--samples must lie in [1, 1000000]"),
