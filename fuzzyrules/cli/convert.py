@@ -1,13 +1,19 @@
-"""``fuzzyrules convert IN OUT``: a rule base from one format to another, by extension."""
+"""``fuzzyrules convert IN OUT``: a rule base from one format to another, by extension.
+
+OUT is written atomically, never over IN (a conversion drops what the other format cannot
+hold, comments first), and over another existing file only with ``--force``.
+"""
 
 from __future__ import annotations
 
 import argparse
+import os
 from pathlib import Path
 
 from .. import formats
 from ..formats import fcl
 from ..loading import load
+from .atomic import write_atomically
 from .common import EXIT_OK, UsageError
 
 __all__ = ["register"]
@@ -27,6 +33,7 @@ def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> N
     cv.add_argument("--no-extensions", action="store_true",
                     help="FCL: write standard IEC 61131-7 only, refusing what needs extensions "
                          "(first-order consequents, hedges, other families, ...)")
+    cv.add_argument("--force", action="store_true", help="overwrite OUT if it exists")
     cv.set_defaults(handler=_convert)
 
 
@@ -35,6 +42,7 @@ def _convert(args: argparse.Namespace) -> int:
     if extension not in formats.FORMATS:
         raise UsageError(f"cannot tell the format of '{args.target}': name it with one of "
                          f"{', '.join(formats.FORMATS)}, or give --to")
+    _check_target(args.source, args.target, args.force)
     rule_base = load(args.source)
     try:
         text = fcl.dumps(rule_base, extensions=not args.no_extensions) \
@@ -44,10 +52,19 @@ def _convert(args: argparse.Namespace) -> int:
     if args.target == "-":
         args.stdout.write(text)
         return EXIT_OK
-    try:
-        Path(args.target).write_text(text, encoding="utf-8")
-    except OSError as exc:
-        raise UsageError(f"cannot write {args.target}: {exc.strerror}") from None
+    write_atomically(args.target, text)
     print(f"wrote {args.target}: {len(rule_base.inputs)} inputs, {len(rule_base.outputs)} "
           f"outputs, {len(rule_base.rules)} rules", file=args.stderr)
     return EXIT_OK
+
+
+def _check_target(source: str, target: str, force: bool) -> None:
+    """Refuse to write over IN (through a symlink or hard link too), or over an existing OUT
+    without ``--force``."""
+    if target == "-" or not os.path.lexists(target):
+        return
+    if os.path.exists(source) and os.path.exists(target) and os.path.samefile(source, target):
+        raise UsageError(f"IN and OUT are the same file, {source}: write the conversion to "
+                         "another file")
+    if not force:
+        raise UsageError(f"{target} exists: give --force to overwrite it")

@@ -1,23 +1,23 @@
 """``fuzzyrules fmt``: rewrite rule files in canonical form, comments kept.
 
-Files are rewritten in place only when they change, atomically (a temporary file beside them,
-then a rename). ``--check`` writes nothing: it prints the files that would change and exits 1.
-``-`` formats stdin to stdout. A file that does not parse is reported and left alone (exit 1).
+Files are rewritten in place only when they change, atomically (`atomic.write_atomically`); a
+symlink's target is rewritten, the link kept. ``--check`` writes nothing: it prints the files
+that would change and exits 1. ``-`` formats stdin to stdout. A file that does not parse, or
+cannot be read or written, is reported and left alone (exit 1).
 """
 
 from __future__ import annotations
 
 import argparse
-import os
 import sys
-import tempfile
-from pathlib import Path
 
 from ..errors import FuzzyRulesError, RuleBaseError
 from ..formatter import format_text
 from ..lint import rule_files
 from ..loading import read_text
-from .common import EXIT_FAILED, EXIT_OK, UsageError
+from ..syntax import MAX_SOURCE_CHARS
+from .atomic import write_atomically
+from .common import EXIT_FAILED, EXIT_OK, FileError, UsageError
 
 __all__ = ["register"]
 
@@ -45,19 +45,24 @@ def _fmt(args: argparse.Namespace) -> int:
         try:
             text = read_text(path)
             formatted = format_text(text, path)
+            if formatted == text:
+                unchanged += 1
+                continue
+            if not args.check:
+                write_atomically(path, formatted)
         except FuzzyRulesError as exc:  # a syntax error, or a result refused as unsafe
             print(exc.render() if isinstance(exc, RuleBaseError) else f"error: {exc}",
                   file=args.stderr)
             broken += 1
             continue
-        if formatted == text:
-            unchanged += 1
+        except FileError as exc:
+            print(exc, file=args.stderr)
+            broken += 1
             continue
         changed += 1
         if args.check:
             print(path, file=args.stdout)
         else:
-            _write(path, formatted)
             print(f"reformatted {path}", file=args.stderr)
     verb = "would be reformatted" if args.check else "reformatted"
     print(f"{_files(changed)} {verb}, {_files(unchanged)} already formatted"
@@ -67,7 +72,7 @@ def _fmt(args: argparse.Namespace) -> int:
 
 
 def _stdin(args: argparse.Namespace) -> int:
-    text = sys.stdin.read()
+    text = sys.stdin.read(MAX_SOURCE_CHARS + 1)  # format_text refuses more (FR005)
     formatted = format_text(text, "<stdin>")  # main renders a RuleBaseError
     if args.check:
         if formatted != text:
@@ -80,17 +85,3 @@ def _stdin(args: argparse.Namespace) -> int:
 
 def _files(n: int) -> str:
     return f"{n} file{'' if n == 1 else 's'}"
-
-
-def _write(path: str, text: str) -> None:
-    """Replace the file at once, keeping its permissions: readers never see half a file."""
-    target = Path(path)
-    fd, temporary = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-        os.chmod(temporary, target.stat().st_mode & 0o7777)
-        os.replace(temporary, target)
-    except OSError as exc:
-        Path(temporary).unlink(missing_ok=True)
-        raise UsageError(f"cannot write {path}: {exc.strerror}") from None

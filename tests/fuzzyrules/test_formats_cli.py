@@ -60,7 +60,8 @@ def test_usage_errors_exit_2(tmp_path: Path) -> None:
     code, _, err = run("convert", str(RULEBASES / "reward.rules"), str(tmp_path / "r.txt"))
     assert code == 2 and "cannot tell the format of" in err
     code, _, err = run("convert", str(RULEBASES / "reward.rules"), str(tmp_path / "no/r.fll"))
-    assert code == 2 and "cannot write" in err
+    assert (code, err) == (1, f"{tmp_path / 'no/r.fll'}: error: cannot write: No such file or "
+                              "directory\n")
     code, _, _ = run("convert", str(RULEBASES / "reward.rules"))
     assert code == 2
 
