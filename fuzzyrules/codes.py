@@ -67,6 +67,8 @@ CODES: dict[str, Code] = {
         ("FR122", "unused-constant", "a constant that nothing refers to"),
         ("FR123", "unused-term-set", "a `terms` set that no input or output uses"),
         ("FR124", "output-never-assigned", "an output that no rule assigns"),
+        ("FR125", "empty-rule-base", "a rule base with no rules (or no outputs): it computes "
+                                     "nothing"),
         ("FR130", "duplicate-rule-id", "two rules with the same id"),
         ("FR310", "coverage-gap", "points of the domain where no rule for an output fires enough"),
         ("FR311", "not-epsilon-complete", "a stretch of a universe where no term reaches epsilon"),

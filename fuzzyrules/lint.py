@@ -14,7 +14,8 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 # lint_checks and lint_coverage are imported for their @check registrations.
-from . import lint_checks, lint_coverage, semantics, syntax  # noqa: F401
+from . import formats, lint_checks, lint_coverage, semantics, syntax  # noqa: F401
+from . import model as m
 from . import tree as t
 from .errors import Diagnostic, RuleBaseError, Severity
 from .lint_registry import CHECKS, LintContext, LintOptions
@@ -38,11 +39,17 @@ class Report:
 
 def lint_text(text: str, path: str = "<string>", options: LintOptions | None = None
               ) -> list[Diagnostic]:
-    """Every diagnostic for rule text ``text``, named ``path`` in the diagnostics."""
+    """Every diagnostic for ``text``, named ``path`` in the diagnostics and read in the format
+    its extension names (`formats.reads`: rule text unless it is .fll, .fcl or .fis)."""
     options = options or LintOptions()
+    foreign = formats.format_for(path)
     try:
-        doc = syntax.parse(text, path)
-        rb = semantics.build(doc)
+        if foreign is None or foreign.extension == ".rules":
+            doc = syntax.parse(text, path)
+            rb = semantics.build(doc)
+        else:
+            rb = foreign.loads(text, path=path)
+            doc = _declarations(rb, text, path)
     except RuleBaseError as exc:
         return _selected(exc.diagnostics, options)
     context = LintContext(rb, doc, options)
@@ -63,14 +70,16 @@ def lint_file(path: str, options: LintOptions | None = None) -> Report:
 
 
 def lint_paths(paths: Iterable[str], options: LintOptions | None = None) -> list[Report]:
-    """Lint files and folders (every ``*.rules`` below a folder), one report per file, sorted
-    by path."""
+    """Lint files (in any format) and folders (every ``*.rules`` below a folder), one report
+    per file, sorted by path."""
     return [lint_file(p, options) for p in rule_files(paths)]
 
 
 def rule_files(paths: Iterable[str]) -> list[str]:
-    """Files as given (a missing one too: reading it says so); folders as their ``*.rules``
-    files, recursively, hidden folders skipped."""
+    """Files as given, whatever their format (a missing one too: reading it says so); folders
+    as their ``*.rules`` files, recursively, hidden folders skipped. Only ``*.rules`` are
+    gathered since a folder's other files are rarely meant: exports, or foreign originals
+    already converted."""
     found: list[str] = []
     for path in paths:
         if not os.path.isdir(path):
@@ -81,6 +90,18 @@ def rule_files(paths: Iterable[str]) -> list[str]:
             found.extend(os.path.normpath(os.path.join(folder, f)) for f in sorted(files)
                          if f.endswith(".rules"))
     return sorted(dict.fromkeys(found))
+
+
+def _declarations(rb: m.RuleBase, text: str, path: str) -> t.Document:
+    """A foreign file's inputs as the rule language would declare them, each with its own terms
+    at the positions the model has, so the checks that read declarations (unused inputs and
+    terms, epsilon-completeness, similar terms) see them. Foreign files have no ``# noqa``."""
+    def declared(v: m.InputVariable) -> t.InputDecl:
+        terms = tuple(t.TermDef(t.Ident(term.name, term.span), t.Ident(term.family, term.span),
+                                term.args, term.span) for term in v.terms)
+        return t.InputDecl((t.Declared(t.Ident(v.name, v.span), (), v.span),), None, None, (),
+                           terms, v.span)
+    return t.Document(path, text, tuple(map(declared, rb.inputs)), ())
 
 
 def code_severity(code: str) -> Severity:

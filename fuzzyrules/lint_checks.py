@@ -202,6 +202,22 @@ def output_never_assigned(ctx: LintContext) -> Iterator[Finding]:
                           f"{outcome}")
 
 
+@check("FR125", "empty-rule-base", severity=Severity.WARNING)
+def empty_rule_base(ctx: LintContext) -> Iterator[Finding]:
+    """A rule base with no rules: an empty file, one whose rules were all commented out, or
+    one that declares no outputs (a rule needs one).
+
+    Every other check passes on it vacuously, so without this an empty file lints clean,
+    though evaluating it gives nothing or only defaults. Write its rules, or delete the file.
+    """
+    if ctx.rb.rules:
+        return
+    system = next((s for s in ctx.doc.statements if isinstance(s, t.SystemDecl)), None)
+    span = system.span if system is not None else Span(ctx.rb.path, 1, 1, 1, 1)
+    what = "no outputs and no rules" if not ctx.rb.outputs else "no rules"
+    yield Finding(span, f"empty rule base: {what}, so it computes nothing")
+
+
 # --- rules -------------------------------------------------------------------------------
 
 

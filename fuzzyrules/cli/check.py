@@ -11,11 +11,12 @@ from __future__ import annotations
 import argparse
 from dataclasses import dataclass
 
+from .. import formats
 from ..coverage import DEFAULT_SAMPLES, DEFAULT_THRESHOLD, Coverage, coverage_by_output
 from ..errors import Diagnostic, RuleBaseError, render
 from ..expectations import check_expectations, expected_coverage
 from ..lint import LintOptions, lint_text, rule_files
-from ..loading import loads, read_text
+from ..loading import read_text
 from ..model import RuleBase
 from .common import EXIT_FAILED, EXIT_OK, check_coverage_options
 
@@ -30,7 +31,8 @@ def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> N
                     "'expect coverage >= t', else the threshold; '# noqa: FR310' on an "
                     "output's line exempts it.")
     ck.add_argument("paths", metavar="PATH", nargs="+",
-                    help="rule file, or folder searched for *.rules files")
+                    help="rule file (.rules, .fll, .fcl or .fis), or folder searched for *.rules "
+                         "files")
     ck.add_argument("-q", "--quiet", action="store_true",
                     help="print only what fails (and the summary when something does)")
     ck.add_argument("--coverage-threshold", metavar="T", type=float, default=DEFAULT_THRESHOLD,
@@ -86,7 +88,7 @@ def _check_file(path: str, args: argparse.Namespace) -> list[_Result]:
     source: str | None = None
     try:
         source = read_text(path)
-        rb = loads(source, path=path)
+        rb = formats.reads(source, path)
     except RuleBaseError as exc:
         d = exc.primary
         return [_Result(d.line, d.column, exc.render(source, context=not args.no_source), True)]

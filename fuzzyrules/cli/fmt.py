@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from .. import formats
 from ..errors import FuzzyRulesError, RuleBaseError
 from ..formatter import format_text
 from ..lint import rule_files
@@ -43,7 +44,7 @@ def _fmt(args: argparse.Namespace) -> int:
     changed = unchanged = broken = 0
     for path in rule_files(args.paths):
         try:
-            text = read_text(path)
+            text = _read(path)
             formatted = format_text(text, path)
             if formatted == text:
                 unchanged += 1
@@ -69,6 +70,16 @@ def _fmt(args: argparse.Namespace) -> int:
           + (f", {_files(broken)} could not be formatted" if broken else "") + ".",
           file=args.stderr)
     return EXIT_FAILED if broken or (args.check and changed) else EXIT_OK
+
+
+def _read(path: str) -> str:
+    """A rule file's text; the other formats are not formatted (there is no canonical form of
+    them to keep comments in), they are refused."""
+    found = formats.format_for(path)
+    if found is not None and found.extension != ".rules":
+        raise FileError(path, f"fmt formats the rule language only, not {found.name} "
+                              f"({found.extension}); 'fuzzyrules convert' it to .rules first")
+    return read_text(path)
 
 
 def _stdin(args: argparse.Namespace) -> int:

@@ -36,7 +36,8 @@ def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> N
                     "subsumed rules, coverage gaps and poorly covering terms. Codes are listed "
                     "in docs/lint-codes.md; '# noqa: CODE' on a line suppresses them there.")
     lint.add_argument("paths", metavar="PATH", nargs="+",
-                      help="rule file, or folder searched for *.rules files")
+                      help="rule file (.rules, .fll, .fcl or .fis), or folder searched for "
+                           "*.rules files")
     lint.add_argument("--format", choices=("text", "json", "sarif"), default="text")
     lint.add_argument("--select", metavar="CODES", action="append", default=[],
                       help="report only these codes or prefixes, comma-separated (FR3 = FR3xx)")

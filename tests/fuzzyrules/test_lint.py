@@ -348,7 +348,7 @@ def test_folders_recurse_sorted_and_skip_hidden_folders(tmp_path: Path) -> None:
     reports = lint_paths([str(tmp_path / "b"), str(tmp_path)])
     assert [Path(r.path).relative_to(tmp_path).as_posix() for r in reports] == [
         "a.rules", "b/inner.rules"]
-    assert all(r.diagnostics[0].code == "FR122" for r in reports)
+    assert all([d.code for d in r.diagnostics] == ["FR125", "FR122"] for r in reports)
     (tmp_path / "empty").mkdir()
     assert cli(str(tmp_path / "empty")) == (0, "", "fuzzyrules lint: no *.rules files found\n")
 
