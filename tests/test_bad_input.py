@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import re
 import subprocess
 import sys
@@ -33,6 +34,7 @@ def files(tmp: Path) -> dict[str, Path]:
         "unreachable.yaml": (VALID + "obstacles:\n  - {shape: box, center: [0.0, 0.0], "
                                      "size: [0.3, 3.0, 0.4], yaw: 0}\n").encode(),
         "points.csv": b"obstacle,danger,free,target\n0,0,abc,0\n",
+        "cr.csv": b"obstacle,danger,free,target\n0,0\r,1,0\n",
     }
     for name, data in made.items():
         (tmp / name).write_bytes(data)
@@ -56,9 +58,22 @@ CASES = [
      "FR503 input 'obstacle' is inf"),
     (["fuzzyrules", "eval", REWARD, "--csv", "{points.csv}"], 1, "expected a number"),
     (["fuzzyrules", "eval", REWARD, "--frobnicate"], 2, "unrecognized arguments"),
+    (["fuzzyrules", "eval", REWARD, "--csv", "{cr.csv}"], 1,
+     "cr.csv:2: not valid CSV: new-line character seen in unquoted field"),
+    (["fuzzyrules", "eval", REWARD, "free=1", "free=0"], 2,
+     "fuzzyrules eval: error: input 'free' is given more than once"),
+    (["fuzzyrules", "eval", "/dev/zero"], 1,
+     "/dev/zero:1:1: FR000 not a regular file (a device, FIFO or socket)"),
+    (["fuzzyrules", "eval", "{fifo}"], 1, "FR000 not a regular file"),
     (["fuzzyrules", "lint", "{missing}"], 1, "missing.rules:1:1: FR000 no such file"),
     (["fuzzyrules", "check", "{missing}"], 1, "missing.rules:1:1: FR000 no such file"),
     (["fuzzyrules", "fmt", "{missing}"], 1, "missing.rules:1:1: FR000 no such file"),
+    (["fuzzyrules", "fmt", "{fifo}"], 1, "FR000 not a regular file"),
+    (["fuzzyrules", "convert", "{missing}", "{out}.fll"], 1,
+     "missing.rules:1:1: FR000 no such file"),
+    (["fuzzyrules", "convert", REWARD, REWARD], 2, "IN and OUT are the same file"),
+    (["fuzzyrules", "convert", REWARD, "{points.csv}", "--to", "fll"], 2,
+     "points.csv exists: give --force to overwrite it"),
     (["fuzzyrules", "lint", "{binary.rules}"], 1, "FR000"),
     # robot-nav
     (["robot-nav"], 2, "the following arguments are required"),
@@ -102,11 +117,26 @@ def test_bad_input_gets_one_clear_message(tmp_path: Path, argv: list[str], code:
                                           message: str) -> None:
     paths = {k: str(v) for k, v in files(tmp_path).items()}
     (tmp_path / "nothing").mkdir()
+    if hasattr(os, "mkfifo"):
+        os.mkfifo(tmp_path / "fifo")
     paths.update(missing=str(tmp_path / "missing.rules"), tmp=str(tmp_path),
-                 out=str(tmp_path / "out"), nothing=str(tmp_path / "nothing"))
+                 out=str(tmp_path / "out"), nothing=str(tmp_path / "nothing"),
+                 fifo=str(tmp_path / "fifo"))
     command = [str(BIN / argv[0]),
                *(re.sub(r"\{([^}]+)\}", lambda m: paths[m.group(1)], a) for a in argv[1:])]
     result = subprocess.run(command, capture_output=True, text=True, check=False, timeout=120)
     assert result.returncode == code, result.stderr
     assert message in result.stderr + result.stdout
     assert "Traceback" not in result.stderr + result.stdout
+
+
+def test_an_unexpected_error_is_one_line_without_a_traceback() -> None:
+    """A bug in a handler, planted in the console script's process."""
+    planted = ("import sys; import fuzzyrules.cli.evaluate as e; "
+               "e._eval = lambda args: 1 / 0.0; from fuzzyrules.cli import run; "
+               "sys.argv = ['fuzzyrules', 'eval', 'x.rules']; run()")
+    result = subprocess.run([sys.executable, "-c", planted], capture_output=True, text=True,
+                            check=False, timeout=120)
+    assert (result.returncode, result.stdout, result.stderr) == (
+        1, "", "fuzzyrules eval: internal error: ZeroDivisionError: float division by zero "
+               "(please report this with the input that caused it)\n")
