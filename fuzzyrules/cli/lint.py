@@ -19,9 +19,9 @@ from .. import __version__
 from ..codes import CODES
 from ..coverage import DEFAULT_SAMPLES, DEFAULT_THRESHOLD
 from ..errors import Diagnostic, Severity, render
-from ..lint import LintOptions, Report, code_severity, lint_paths
+from ..lint import LintOptions, Report, code_severity, lint_paths, rule_files
 from ..lint_registry import CHECKS
-from .common import EXIT_FAILED, EXIT_OK, UsageError, check_coverage_options, existing_rule_files
+from .common import EXIT_FAILED, EXIT_OK, UsageError, check_coverage_options
 
 __all__ = ["register"]
 
@@ -36,7 +36,8 @@ def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> N
                     "subsumed rules, coverage gaps and poorly covering terms. Codes are listed "
                     "in docs/lint-codes.md; '# noqa: CODE' on a line suppresses them there.")
     lint.add_argument("paths", metavar="PATH", nargs="+",
-                      help="rule file, or folder searched for *.rules files")
+                      help="rule file (.rules, .fll, .fcl or .fis), or folder searched for "
+                           "*.rules files")
     lint.add_argument("--format", choices=("text", "json", "sarif"), default="text")
     lint.add_argument("--select", metavar="CODES", action="append", default=[],
                       help="report only these codes or prefixes, comma-separated (FR3 = FR3xx)")
@@ -75,7 +76,7 @@ def _options(args: argparse.Namespace) -> LintOptions:
 
 def _lint(args: argparse.Namespace) -> int:
     options = _options(args)
-    files = existing_rule_files(args.paths)
+    files = rule_files(args.paths)
     if not files:
         print("fuzzyrules lint: no *.rules files found", file=args.stderr)
         return EXIT_OK

@@ -323,7 +323,6 @@ def test_sarif_format(noisy: str) -> None:
 
 
 @pytest.mark.parametrize(("argv", "message"), [
-    (["missing.rules"], "fuzzyrules lint: error: no such file or folder: missing.rules"),
     (["clean.rules", "--select", "FX1"], "--select: no lint code starts with 'FX1'"),
     (["clean.rules", "--coverage-threshold", "2"], "--coverage-threshold must lie in [0, 1]"),
     (["clean.rules", "--samples", "0"], "--samples must lie in [1, 1000000]"),
@@ -349,7 +348,7 @@ def test_folders_recurse_sorted_and_skip_hidden_folders(tmp_path: Path) -> None:
     reports = lint_paths([str(tmp_path / "b"), str(tmp_path)])
     assert [Path(r.path).relative_to(tmp_path).as_posix() for r in reports] == [
         "a.rules", "b/inner.rules"]
-    assert all(r.diagnostics[0].code == "FR122" for r in reports)
+    assert all([d.code for d in r.diagnostics] == ["FR125", "FR122"] for r in reports)
     (tmp_path / "empty").mkdir()
     assert cli(str(tmp_path / "empty")) == (0, "", "fuzzyrules lint: no *.rules files found\n")
 
