@@ -140,3 +140,17 @@ def test_an_unexpected_error_is_one_line_without_a_traceback() -> None:
     assert (result.returncode, result.stdout, result.stderr) == (
         1, "", "fuzzyrules eval: internal error: ZeroDivisionError: float division by zero "
                "(please report this with the input that caused it)\n")
+
+
+def test_a_reader_that_leaves_early_ends_the_output_quietly(tmp_path: Path) -> None:
+    """``fuzzyrules eval ... --csv big.csv | head -1``: exit 141 (SIGPIPE's), nothing on stderr."""
+    rows = "\n".join(f"0,0,{k / 40000},0" for k in range(40000))
+    (tmp_path / "big.csv").write_text("obstacle,danger,free,target\n" + rows + "\n")
+    with subprocess.Popen([str(BIN / "fuzzyrules"), "eval", REWARD, "--csv",
+                           str(tmp_path / "big.csv")], stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE) as process:
+        assert process.stdout is not None and process.stderr is not None
+        assert process.stdout.readline().startswith(b"obstacle,danger,free,target")
+        process.stdout.close()
+        error = process.stderr.read()
+        assert (process.wait(timeout=120), error) == (141, b"")

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import os
 import sys
 from collections.abc import Callable, Sequence
 from typing import TextIO
@@ -19,6 +20,8 @@ from . import check, convert, evaluate, fmt, lint, plot
 from .common import EXIT_FAILED, EXIT_USAGE, FileError, UsageError
 
 __all__ = ["main", "run"]
+
+EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE, what a shell reports for a writer whose reader left
 
 SUBCOMMANDS = (evaluate, lint, convert, check, fmt, plot)
 
@@ -64,9 +67,20 @@ def main(argv: Sequence[str] | None = None, *, stdout: TextIO | None = None,
         return EXIT_FAILED
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:  # the reader went away (`| head`): stop quietly, as Unix tools do
+        _discard_stdout(out)
+        return EXIT_BROKEN_PIPE
     except Exception as exc:  # a bug: one line to report, never a traceback
         print(f"fuzzyrules {args.command}: {internal_error(exc)}", file=err)
         return EXIT_FAILED
+
+
+def _discard_stdout(out: TextIO) -> None:
+    """Point a closed pipe's descriptor at /dev/null, so the exit's final flush cannot fail."""
+    with contextlib.suppress(AttributeError, OSError, ValueError):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, out.fileno())
+        os.close(devnull)
 
 
 def internal_error(exc: Exception) -> str:
