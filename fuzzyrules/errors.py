@@ -141,6 +141,10 @@ class RuleBaseError(FuzzyRulesError, ValueError):
     def __str__(self) -> str:
         return "\n".join(str(d) for d in self.diagnostics)
 
+    def __reduce__(self) -> tuple[type[RuleBaseError], tuple[tuple[Diagnostic, ...], str | None]]:
+        # pickle (e.g. a worker process's error) rebuilds from the diagnostics, not the text
+        return type(self), (self.diagnostics, self.source)
+
 
 class InputError(FuzzyRulesError, ValueError):
     """A fault in the values given to an engine at call time (names, NaN, shapes, no rule fired)."""
@@ -149,3 +153,7 @@ class InputError(FuzzyRulesError, ValueError):
         self.code = code
         self.message = message
         super().__init__(f"{code} {message}")
+
+    def __reduce__(self) -> tuple[type[InputError], tuple[str, str]]:
+        # pickle (e.g. a worker process's error) calls __init__ with these, not with str(self)
+        return type(self), (self.code, self.message)
