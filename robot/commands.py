@@ -12,10 +12,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import fuzzyrules
-
 from .maps import oracle_path
-from .rulebases import rulebase_path
+from .planners import RULEBASES, load_rulebases
 from .sim.generate import generate_scenarios, write_scenarios
 from .sim.runner import EpisodeOptions, EpisodeResult, run_episode
 from .sim.scenario import Scenario, load_scenario
@@ -27,10 +25,20 @@ class UsageError(Exception):
     """A command line that cannot be acted on (exit 2)."""
 
 
-def _options(args: argparse.Namespace, *, keep_stages: bool = False) -> EpisodeOptions:
+def _options(args: argparse.Namespace, planners: list[str], *,
+             keep_stages: bool = False) -> EpisodeOptions:
+    """The episode options; every rule file the planners read is loaded and checked against
+    the planner's interface here, so a bad one stops the command before any episode."""
     rulebases = dict(args.rulebase)
-    for name in rulebases:  # report a bad file before any episode starts
-        fuzzyrules.load(rulebase_path(name, rulebases))
+    used = [name for p in planners for name in RULEBASES.get(p, {})]
+    for name, path in rulebases.items():
+        if name not in used:
+            who = f"planner {planners[0]} uses" if len(planners) == 1 else \
+                f"planners {', '.join(planners)} use"
+            what = f"only {', '.join(dict.fromkeys(used))}" if used else "no rule file"
+            raise UsageError(f"--rulebase {name}={path}: the {who} {what}")
+    for planner in planners:
+        load_rulebases(planner, rulebases)
     return EpisodeOptions(resolution=args.resolution, seed=args.seed, max_steps=args.max_steps,
                           image_sigma=args.image_sigma, salt_pepper=args.salt_pepper,
                           brightness=args.brightness, slip=args.slip,
@@ -60,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
     from .sim.report import write_metrics, write_path_png, write_video
 
     scenario = _reachable(load_scenario(args.scenario))
-    options = _options(args, keep_stages=args.video)
+    options = _options(args, [args.planner], keep_stages=args.video)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
 
@@ -135,8 +143,8 @@ def _scenarios(args: argparse.Namespace) -> list[Scenario]:
 
 
 def bench(args: argparse.Namespace) -> int:
+    options = _options(args, args.planner)
     scenarios = _scenarios(args)
-    options = _options(args)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     jobs = [_Job(s, p, options, out, args.plots) for s in scenarios for p in args.planner]

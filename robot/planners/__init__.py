@@ -10,7 +10,9 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from ..rulebases import Overrides, load_engine
+import fuzzyrules
+
+from ..rulebases import Interface, Overrides, load_engine
 from ..sim.scenario import Scenario
 from .base import Decision, Observation, Planner
 from .baselines import AStarOracle, Bug2
@@ -19,17 +21,31 @@ from .linguistic import Linguistic
 from .mdp import LinearReward, MDPPlanner
 from .potential_field import PotentialField
 
-__all__ = ["PLANNERS", "Decision", "Observation", "Planner", "make_planner"]
+__all__ = ["PLANNERS", "RULEBASES", "Decision", "Observation", "Planner", "load_rulebases",
+           "make_planner"]
 
 Factory = Callable[[Mapping[str, Any]], Planner]
 
+RULEBASES: dict[str, Mapping[str, Interface]] = {
+    "fuzzy-mdp": FuzzyMDP.RULEBASES,
+    "linguistic": Linguistic.RULEBASES,
+}
+"""The rule files each planner reads, by name, with what it gives them and reads back."""
+
+
+def load_rulebases(planner: str, overrides: Overrides | None = None) -> list[fuzzyrules.Engine]:
+    """The engines of the planner's rule files in `RULEBASES` order, each checked against its
+    interface: a mismatch is a `fuzzyrules.RuleBaseError` before any episode starts."""
+    return [load_engine(name, overrides, needs)
+            for name, needs in RULEBASES.get(planner, {}).items()]
+
 
 def _fuzzy_mdp(o: Mapping[str, Any]) -> Planner:
-    return FuzzyMDP(load_engine("reward", o["rulebases"]), load_engine("heading", o["rulebases"]))
+    return FuzzyMDP(*load_rulebases("fuzzy-mdp", o["rulebases"]))
 
 
 def _linguistic(o: Mapping[str, Any]) -> Planner:
-    return Linguistic(load_engine("linguistic", o["rulebases"]))
+    return Linguistic(*load_rulebases("linguistic", o["rulebases"]))
 
 
 def _mdp_linear(o: Mapping[str, Any]) -> Planner:

@@ -8,13 +8,16 @@ is normalised (eq. 37), and the rules of `rulebases/heading.rules` turn it into 
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
 import fuzzyrules
 
 from ..grid import SHAPE, ViewGrid
+from ..rulebases import Interface
 from .base import (
     STEP,
     Decision,
@@ -71,6 +74,13 @@ def _next_cell(phi: float) -> tuple[int, int]:
 class FuzzyMDP:
     """``fuzzy-mdp``: TS reward, value iteration, fuzzy heading; the additions that let it walk
     real rooms are flags (docs/planners.md)."""
+
+    # what `rewards` passes each rule file and what `decide` reads back, in argument order
+    RULEBASES: ClassVar[Mapping[str, Interface]] = {
+        "reward": Interface({"obstacle": (), "danger": (), "free": (), "target": ()},
+                            ("reward",)),
+        "heading": Interface({"value": SHAPE}, ("phi",)),
+    }
 
     reward: fuzzyrules.Engine
     heading: fuzzyrules.Engine

@@ -8,12 +8,16 @@ cell towards the goal (Fig. 7).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
 import fuzzyrules
 
+from ..grid import SHAPE
+from ..rulebases import Interface
 from .base import STEP, Decision, Observation, goal_bearing, subtarget_cell, target_visible
 
 __all__ = ["Linguistic"]
@@ -22,6 +26,11 @@ __all__ = ["Linguistic"]
 @dataclass
 class Linguistic:
     """``linguistic``: heading = atan2(fx, fy) with fx lateral (left) and fy forward."""
+
+    # what `forces` passes the rule file and reads back
+    RULEBASES: ClassVar[Mapping[str, Interface]] = {
+        "linguistic": Interface({"obstacle": SHAPE, "target": SHAPE}, ("fx", "fy")),
+    }
 
     rules: fuzzyrules.Engine
     target_threshold: float = 0.1  # the authors' code: some cell over 10% target
