@@ -124,6 +124,8 @@ def _parser() -> argparse.ArgumentParser:
                        help="add COUNT scenarios generated from SEED")
     bench.add_argument("--workers", type=_integer(1), default=2,
                        help="worker processes (default 2)")
+    bench.add_argument("--episode-timeout", type=_number(0.0, above=True), metavar="SECONDS",
+                       help="give up an episode after this long: a failed row (default: none)")
     bench.add_argument("--plots", choices=("failures", "all", "none"), default="failures",
                        help="which episodes get a path.png")
     _episode_options(bench)

@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import json
+import math
 import multiprocessing
+import signal
 import statistics
 import sys
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -15,7 +19,7 @@ from typing import Any
 from .maps import oracle_path
 from .planners import RULEBASES, load_rulebases
 from .sim.generate import generate_scenarios, write_scenarios
-from .sim.runner import EpisodeOptions, EpisodeResult, run_episode
+from .sim.runner import METRICS, EpisodeOptions, EpisodeResult, run_episode
 from .sim.scenario import Scenario, load_scenario
 
 __all__ = ["UsageError", "bench", "generate", "run"]
@@ -109,9 +113,42 @@ class _Job:
     options: EpisodeOptions
     out: Path
     plots: str
+    timeout: float | None
 
 
 def _work(job: _Job) -> dict[str, Any]:
+    """One episode's metrics, or a failed row with the error: no exception crosses the pool
+    (one that does not unpickle would hang it), and one broken episode spares the others."""
+    try:
+        with _time_limit(job.timeout):
+            return _episode(job)
+    except Exception as exc:  # every failure, whatever it is, is reported in its row
+        message = (str(exc).strip().splitlines() or [""])[0]
+        return {**dict.fromkeys(METRICS, ""), "scenario": job.scenario.name,
+                "planner": job.planner, "reached": False, "stop_reason": "error", "spl": 0.0,
+                "error": f"{type(exc).__name__}: {message}".rstrip(": ")}
+
+
+@contextlib.contextmanager
+def _time_limit(seconds: float | None) -> Iterator[None]:
+    """Raise TimeoutError in this (the worker's main) thread after ``seconds``."""
+    if seconds is None:
+        yield
+        return
+
+    def expire(signum: int, frame: object) -> None:
+        raise TimeoutError(f"the episode took more than {seconds:g} s (--episode-timeout)")
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def _episode(job: _Job) -> dict[str, Any]:
     result = run_episode(job.scenario, job.planner, job.options)
     if job.plots == "all" or (job.plots == "failures" and not _success(result)):
         from .sim.report import write_path_png
@@ -120,7 +157,7 @@ def _work(job: _Job) -> dict[str, Any]:
         folder.mkdir(parents=True, exist_ok=True)
         write_path_png(result, folder)
         (folder / "metrics.json").write_text(json.dumps(result.metrics, indent=2) + "\n")
-    return result.metrics
+    return {**result.metrics, "error": ""}
 
 
 def _success(result: EpisodeResult) -> bool:
@@ -147,7 +184,8 @@ def bench(args: argparse.Namespace) -> int:
     scenarios = _scenarios(args)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    jobs = [_Job(s, p, options, out, args.plots) for s in scenarios for p in args.planner]
+    jobs = [_Job(s, p, options, out, args.plots, args.episode_timeout)
+            for s in scenarios for p in args.planner]
     rows = []
     context = multiprocessing.get_context("spawn")
     with context.Pool(max(1, args.workers)) as pool:
@@ -163,34 +201,45 @@ def bench(args: argparse.Namespace) -> int:
     (out / "results.md").write_text(table)
     print(table, end="")
     print(f"wrote {out / 'results.csv'} and {out / 'results.md'}")
-    return 0
+    failed = sum(1 for m in rows if m["error"])
+    if failed:
+        print(f"robot-nav bench: {failed} of {len(rows)} episodes failed with an error (the "
+              f"error column of {out / 'results.csv'})", file=sys.stderr)
+    return 1 if failed else 0
 
 
 def _write_csv(rows: list[dict[str, Any]], path: Path) -> None:
-    fields = [k for k in rows[0] if k != "rulebases"]
+    fields = [k for k in METRICS if k != "rulebases"]
     with path.open("w", newline="") as f:
-        writer = csv.DictWriter(f, fields, extrasaction="ignore", lineterminator="\n")
+        writer = csv.DictWriter(f, [*fields, "error"], extrasaction="ignore",
+                                lineterminator="\n")
         writer.writeheader()
         writer.writerows(rows)
 
 
 def results_table(rows: list[dict[str, Any]], planners: list[str]) -> str:
-    """A markdown table, one row per planner."""
+    """A markdown table, one row per planner; failed rows (an ``error``) count as failures
+    and are left out of the measurements."""
     lines = ["| planner | episodes | success | reached | collisions | SPL | path / oracle | "
-             "danger m | decision ms |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "danger m | decision ms | errors |", "|---|" + "---:|" * 9]
     for planner in planners:
         mine = [m for m in rows if m["planner"] == planner]
         if not mine:
             continue
-        reached = [m for m in mine if m["reached"]]
+        ran = [m for m in mine if not m.get("error")]  # a failed row has no measurements
+        reached = [m for m in ran if m["reached"]]
         success = [m for m in reached if m["collisions"] == 0]
         ratio = [m["path_length_m"] / m["oracle_length_m"] for m in reached
                  if m["oracle_length_m"] > 0]
         lines.append(
             f"| {planner} | {len(mine)} | {len(success) / len(mine):.0%} | "
-            f"{len(reached) / len(mine):.0%} | {sum(m['collisions'] for m in mine)} | "
+            f"{len(reached) / len(mine):.0%} | {sum(m['collisions'] for m in ran)} | "
             f"{statistics.mean(m['spl'] for m in mine):.2f} | "
-            f"{statistics.mean(ratio) if ratio else float('nan'):.2f} | "
-            f"{statistics.mean(m['danger_length_m'] for m in mine):.2f} | "
-            f"{statistics.median(m['decision_ms_median'] for m in mine):.2f} |")
+            f"{_mean(ratio):.2f} | {_mean([m['danger_length_m'] for m in ran]):.2f} | "
+            f"{statistics.median(m['decision_ms_median'] for m in ran) if ran else math.nan:.2f}"
+            f" | {len(mine) - len(ran)} |")
     return "\n".join(lines) + "\n"
+
+
+def _mean(values: list[float]) -> float:
+    return statistics.mean(values) if values else math.nan

@@ -27,7 +27,12 @@ from .scenario import Pose, Scenario
 from .walk import Move, WalkModel, relative, walk_step
 from .world import World
 
-__all__ = ["EpisodeOptions", "EpisodeResult", "StepRecord", "run_episode"]
+__all__ = ["METRICS", "EpisodeOptions", "EpisodeResult", "StepRecord", "run_episode"]
+
+METRICS = ("scenario", "planner", "reached", "stop_reason", "collisions", "contact_steps",
+           "steps", "path_length_m", "danger_length_m", "oracle_length_m", "spl",
+           "final_distance_m", "decision_ms_median", "wall_s", "seed", "resolution", "rulebases")
+"""The keys of `EpisodeResult.metrics`, in order: the columns of ``robot-nav bench``'s CSV."""
 
 
 @dataclass(frozen=True)

@@ -125,7 +125,9 @@ def test_bench_runs_episodes_in_workers_and_writes_a_table(tmp_path: Path) -> No
                  "--workers", "2"])
     assert code == 0
     rows = (tmp_path / "results.csv").read_text().splitlines()
-    assert len(rows) == 5 and rows[0].startswith("scenario,planner,reached")
+    assert len(rows) == 5 and rows[0] == ",".join(
+        [k for k in run_episode(scenario("fig06"), "astar-oracle").metrics if k != "rulebases"]
+        + ["error"])
     table = (tmp_path / "results.md").read_text()
     assert "| fuzzy-mdp | 2 | 100% |" in table and "| astar-oracle | 2 | 100% |" in table
 
