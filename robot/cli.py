@@ -1,7 +1,8 @@
 """The ``robot-nav`` console script (also ``python -m robot``): run, bench, generate.
 
-Exit codes: 0 success, 1 a bad scenario, rule file or input, 2 a usage error. Progress goes
-to stderr, results to stdout; no command prints a traceback for bad input.
+Exit codes: 0 success, 1 a bad scenario, rule file or input (or an internal error, reported in
+one line), 2 a usage error. Progress goes to stderr, results to stdout; no command prints a
+traceback.
 """
 
 from __future__ import annotations
@@ -143,14 +144,21 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:
         return int(exc.code or 0)
-    from . import commands
-
+    try:
+        from . import commands
+    except ImportError as exc:  # e.g. pybullet missing: an installation without the sim extra
+        print(f"robot-nav: cannot start: {exc}", file=sys.stderr)
+        return EXIT_FAILED
     try:
         handler = {"run": commands.run, "bench": commands.bench,
                    "generate": commands.generate}[args.command]
         return handler(args)
     except fuzzyrules.RuleBaseError as exc:
         print(exc.render(), file=sys.stderr)
+        return EXIT_FAILED
+    except fuzzyrules.FuzzyRulesError as exc:  # a rule file that fails on the values it is given
+        print(f"robot-nav {args.command}: a rule file failed during the episode: {exc}",
+              file=sys.stderr)
         return EXIT_FAILED
     except (ScenarioError, UnreachableError) as exc:
         print(f"robot-nav {args.command}: {exc}", file=sys.stderr)
@@ -163,6 +171,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_FAILED
     except KeyboardInterrupt:
         return 130
+    except Exception as exc:  # the last resort: a bug, not bad input, and still no traceback
+        first = (str(exc).strip().splitlines() or [""])[0]
+        print(f"robot-nav {args.command}: internal error: {type(exc).__name__}: {first} "
+              "(please report it, with the command line)", file=sys.stderr)
+        return EXIT_FAILED
 
 
 def run() -> None:
