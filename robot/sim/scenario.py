@@ -39,6 +39,11 @@ __all__ = [
 
 MAX_FILE_BYTES = 1_000_000
 MAX_SHAPES = 500
+MAX_DEPTH = 32  # YAML nesting; the schema needs 4, and PyYAML recurses once per level
+MAX_NUMBER_CHARS = 100  # an integer's digits; int() refuses more than 4300
+MAX_ARENA_AREA = 400.0
+"""Square metres: the oracle rasterises the whole arena in 2 cm cells, a million cells at most
+(about 170 MB while it is built; a 100 m square would need 4 GB)."""
 DEFAULT_GOAL_RADIUS = 0.2  # the authors stop within 0.2 m of the goal (NOTES.md section 4)
 
 ArrayLike = float | np.ndarray
@@ -364,6 +369,10 @@ def _check_places(r: _Reader, s: Scenario) -> None:
         for i, obstacle in enumerate(s.obstacles):
             if obstacle.signed_distance(x, y) < 0:
                 r.fail(path, f"({_fmt(x, y)}) is inside obstacles[{i}]")
+    for i, patch in enumerate(s.danger):  # its danger metres would be the scenario's doing
+        if patch.signed_distance(s.start.x, s.start.y) <= 0:
+            r.fail("start", f"({_fmt(s.start.x, s.start.y)}) is on danger[{i}]: a robot may "
+                            "cross danger but not start on it")
     for section, shapes in (("obstacles", s.obstacles), ("danger", s.danger)):
         for i, shape in enumerate(shapes):
             if not s.in_arena(*shape.center):
@@ -386,6 +395,9 @@ def parse_scenario(data: Any, source: str = "<dict>", name: str = "unnamed") -> 
     noise = r.mapping(top.get("noise", {}), "noise", ("image_sigma", "slip", "seed"))
     limits = r.mapping(top.get("limits", {}), "limits", ("max_steps",))
     width, height = r.numbers(arena["size"], "arena.size", 2, positive=True)
+    if width * height > MAX_ARENA_AREA:
+        r.fail("arena.size", f"{width!r} x {height!r} m is more than the {MAX_ARENA_AREA:g} m2 "
+                             "allowed (the oracle maps the whole arena in 2 cm cells)")
     scenario = Scenario(
         name=name,
         arena_size=(width, height),
@@ -407,13 +419,57 @@ def parse_scenario(data: Any, source: str = "<dict>", name: str = "unnamed") -> 
     return scenario
 
 
+class _Loader(yaml.SafeLoader):
+    """`yaml.SafeLoader` that also refuses, at their line, what PyYAML lets through or fails on
+    without one: a mapping key given twice (PyYAML keeps the last), nesting deeper than
+    `MAX_DEPTH` (a RecursionError) and integers longer than `MAX_NUMBER_CHARS`."""
+
+    def __init__(self, stream: str) -> None:
+        super().__init__(stream)
+        self._depth = 0
+
+    def compose_node(self, parent: yaml.Node | None, index: object) -> yaml.Node | None:
+        self._depth += 1
+        try:
+            if self._depth > MAX_DEPTH:
+                raise yaml.composer.ComposerError(
+                    None, None, f"nested more than {MAX_DEPTH} levels deep",
+                    self.peek_event().start_mark)
+            return super().compose_node(parent, index)  # type: ignore[no-any-return]
+        finally:
+            self._depth -= 1
+
+    def construct_mapping(self, node: yaml.MappingNode,
+                          deep: bool = False) -> dict[Any, Any]:
+        first: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            if isinstance(key_node, yaml.ScalarNode) and key_node.tag != "tag:yaml.org,2002:merge":
+                key = self.construct_object(key_node)
+                if key in first:
+                    raise yaml.constructor.ConstructorError(
+                        None, None, f"duplicate key {key!r} (first on line {first[key]})",
+                        key_node.start_mark)
+                first[key] = key_node.start_mark.line + 1
+        return super().construct_mapping(node, deep)  # type: ignore[no-any-return]
+
+    def construct_yaml_int(self, node: yaml.ScalarNode) -> int:
+        if len(node.value) > MAX_NUMBER_CHARS:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"a number of {len(node.value)} characters (at most "
+                            f"{MAX_NUMBER_CHARS})", node.start_mark)
+        return super().construct_yaml_int(node)  # type: ignore[no-any-return]
+
+
+_Loader.add_constructor("tag:yaml.org,2002:int", _Loader.construct_yaml_int)
+
+
 def loads_scenario(text: str, source: str = "<string>", name: str = "unnamed") -> Scenario:
-    """Parse YAML text (``yaml.safe_load`` only); syntax errors report line and column."""
+    """Parse YAML text (safe tags only, `_Loader`); syntax errors report line and column."""
     if len(text) > MAX_FILE_BYTES:
         raise ScenarioError(f"{source}: the text has {len(text)} characters, more than the "
                             f"{MAX_FILE_BYTES} allowed")
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_Loader)  # _Loader is a SafeLoader: safe tags only
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         where = f"{source}:{mark.line + 1}:{mark.column + 1}" if mark else source

@@ -142,6 +142,41 @@ def test_yaml_syntax_error_reports_line_and_column():
     assert str(info.value).startswith("bad.yaml:3:5: invalid YAML: ")
 
 
+MINIMAL_TEXT = "arena: {size: [6, 4]}\nstart: {x: -2, y: 0}\ngoal: {x: 2, y: 0}\n"
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    (MINIMAL_TEXT + "goal: {x: 1, y: 1}\n",
+     "dup.yaml:4:1: invalid YAML: duplicate key 'goal' (first on line 3)"),
+    (MINIMAL_TEXT.replace("x: -2, y: 0", "x: -2, y: 0, x: 1"),
+     "dup.yaml:2:22: invalid YAML: duplicate key 'x' (first on line 2)"),
+    (MINIMAL_TEXT + "noise: {seed: " + "9" * 4301 + "}\n",
+     "dup.yaml:4:15: invalid YAML: a number of 4301 characters (at most 100)"),
+    (MINIMAL_TEXT + "noise: " + "[" * 50_000 + "]" * 50_000 + "\n",
+     "dup.yaml:4:39: invalid YAML: nested more than 32 levels deep"),
+])
+def test_yaml_that_pyyaml_accepts_or_crashes_on_is_refused_at_its_line(text, message):
+    # the top mapping is level 1, so the 32nd "[" (column 8 + 31) is level 33
+    with pytest.raises(ScenarioError) as info:
+        loads_scenario(text, "dup.yaml")
+    assert str(info.value) == message
+
+
+def test_a_start_on_danger_is_refused():
+    assert error_of(minimal(danger=[{"shape": "box", "center": [0, 0], "size": [1, 1]},
+                                    {"shape": "disc", "center": [-2.1, 0.1], "radius": 0.3}])) \
+        == ("x.yaml: start: (-2.0, 0.0) is on danger[1]: a robot may cross danger but not start "
+            "on it")
+
+
+def test_an_arena_larger_than_the_oracle_can_map_is_refused():
+    # 20 x 20 m is the limit: 1000 x 1000 cells of 2 cm
+    assert parse_scenario(minimal(arena={"size": [20.0, 20.0]})).arena_size == (20.0, 20.0)
+    assert error_of(minimal(arena={"size": [1000.0, 1000.0]})) == (
+        "x.yaml: arena.size: 1000.0 x 1000.0 m is more than the 400 m2 allowed (the oracle "
+        "maps the whole arena in 2 cm cells)")
+
+
 def test_yaml_is_loaded_safely():
     with pytest.raises(ScenarioError, match="invalid YAML"):
         loads_scenario("!!python/object/apply:os.system ['true']\n", "evil.yaml")
