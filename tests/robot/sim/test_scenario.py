@@ -21,6 +21,7 @@ from robot.sim.scenario import (
     Limits,
     Noise,
     Pose,
+    Scenario,
     ScenarioError,
     load_scenario,
     loads_scenario,
@@ -253,9 +254,10 @@ coords = st.floats(-1.5, 1.5)
                      st.floats(0, 180)),
        disc=st.tuples(coords, coords, st.floats(0.05, 0.8)))
 def test_danger_length_agrees_with_dense_sampling(a, b, box, disc):
-    s = parse_scenario(minimal(danger=[
-        {"shape": "box", "center": [box[0], box[1]], "size": [box[2], box[3]], "yaw": box[4]},
-        {"shape": "disc", "center": [disc[0], disc[1]], "radius": disc[2]}]))
+    # built directly: the patches may cover the start, which the schema refuses
+    s = Scenario("t", (6.0, 4.0), Pose(-2.0, 0.0), Goal(2.0, 0.0), danger=(
+        DangerBox((box[0], box[1]), (box[2], box[3]), math.radians(box[4])),
+        DangerDisc((disc[0], disc[1]), disc[2])))
     t = (np.arange(20000) + 0.5) / 20000
     xs, ys = a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])
     sampled = s.on_danger(xs, ys).mean() * math.dist(a, b)
