@@ -24,6 +24,7 @@ from .sim.scenario import ScenarioError
 __all__ = ["main", "run"]
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+MAX_GENERATE = 10_000  # scenarios per `generate`: each takes about 0.1-0.5 s to draw and check
 
 
 def _rulebase(text: str) -> tuple[str, str]:
@@ -34,8 +35,8 @@ def _rulebase(text: str) -> tuple[str, str]:
     return name, path
 
 
-def _integer(low: int) -> Callable[[str], int]:
-    """An argparse type: an integer of at least ``low``."""
+def _integer(low: int, high: int | None = None) -> Callable[[str], int]:
+    """An argparse type: an integer of at least ``low`` (and at most ``high``)."""
     def parse(text: str) -> int:
         try:
             value = int(text)
@@ -43,6 +44,8 @@ def _integer(low: int) -> Callable[[str], int]:
             raise argparse.ArgumentTypeError(f"expected an integer, found {text!r}") from None
         if value < low:
             raise argparse.ArgumentTypeError(f"expected an integer >= {low}, found {value}")
+        if high is not None and value > high:
+            raise argparse.ArgumentTypeError(f"expected an integer <= {high}, found {value}")
         return value
     return parse
 
@@ -123,8 +126,9 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("--out", required=True, metavar="DIR")
     bench.add_argument("--generate", metavar="SEED:COUNT", type=_seed_count,
                        help="add COUNT scenarios generated from SEED")
-    bench.add_argument("--workers", type=_integer(1), default=2,
-                       help="worker processes (default 2)")
+    bench.add_argument("--workers", type=_integer(1),
+                       help="worker processes (default: one per CPU); never more than the "
+                            "episodes")
     bench.add_argument("--episode-timeout", type=_number(0.0, above=True), metavar="SECONDS",
                        help="give up an episode after this long: a failed row (default: none)")
     bench.add_argument("--plots", choices=("failures", "all", "none"), default="failures",
@@ -132,8 +136,11 @@ def _parser() -> argparse.ArgumentParser:
     _episode_options(bench)
     gen = commands.add_parser("generate", help="write solvable random scenarios")
     gen.add_argument("--seed", type=_integer(0), required=True)
-    gen.add_argument("--count", type=_integer(1), required=True)
+    gen.add_argument("--count", type=_integer(1, MAX_GENERATE), required=True,
+                     help=f"how many, at most {MAX_GENERATE} (each is written as it is drawn)")
     gen.add_argument("--out", required=True, metavar="DIR")
+    gen.add_argument("--force", action="store_true",
+                     help="overwrite scenario files of the same names (refused otherwise)")
     return parser
 
 
@@ -145,12 +152,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as exc:
         return int(exc.code or 0)
     try:
-        from . import commands
+        from . import batch, commands
     except ImportError as exc:  # e.g. pybullet missing: an installation without the sim extra
         print(f"robot-nav: cannot start: {exc}", file=sys.stderr)
         return EXIT_FAILED
     try:
-        handler = {"run": commands.run, "bench": commands.bench,
+        handler = {"run": commands.run, "bench": batch.bench,
                    "generate": commands.generate}[args.command]
         return handler(args)
     except fuzzyrules.RuleBaseError as exc:
@@ -166,6 +173,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except commands.UsageError as exc:
         print(f"robot-nav {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
+    except commands.CommandError as exc:
+        print(f"robot-nav {args.command}: {exc}", file=sys.stderr)
+        return EXIT_FAILED
     except OSError as exc:
         print(f"robot-nav {args.command}: {exc.filename or ''}: {exc.strerror}", file=sys.stderr)
         return EXIT_FAILED

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -30,7 +31,7 @@ from robot.sim.scenario import (
 )
 
 __all__ = ["KINDS", "dump_scenario", "generate_scenario", "generate_scenarios",
-           "write_scenarios"]
+           "scenario_name", "write_scenarios"]
 
 KINDS = ("only-passage", "bypass", "mixed")
 MAX_ATTEMPTS = 200
@@ -44,11 +45,16 @@ def generate_scenarios(seed: int, count: int) -> list[Scenario]:
     return [generate_scenario(seed, i) for i in range(count)]
 
 
+def scenario_name(seed: int, index: int) -> str:
+    """The name (and file stem) of ``generate_scenario(seed, index)``, known before drawing."""
+    return f"gen-s{seed}-{index:03d}-{KINDS[index % len(KINDS)]}"
+
+
 def generate_scenario(seed: int, index: int) -> Scenario:
     """One scenario of kind ``KINDS[index % 3]``, redrawn until it meets its kind's test."""
     rng = np.random.default_rng([seed, index])
     kind = KINDS[index % len(KINDS)]
-    name = f"gen-s{seed}-{index:03d}-{kind}"
+    name = scenario_name(seed, index)
     for _ in range(MAX_ATTEMPTS):
         try:
             scenario = parse_scenario(_draw(rng, kind, name),
@@ -198,8 +204,9 @@ def dump_scenario(scenario: Scenario, comment: str | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_scenarios(scenarios: list[Scenario], directory: str | Path) -> list[Path]:
-    """Write each scenario to ``directory/<name>.yaml``; the paths written."""
+def write_scenarios(scenarios: Iterable[Scenario], directory: str | Path) -> list[Path]:
+    """Write each scenario to ``directory/<name>.yaml`` as soon as the iterable yields it (so a
+    long run keeps every file drawn so far); the paths written."""
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)
     paths = []

@@ -1,0 +1,196 @@
+"""What ``robot-nav bench`` does: many episodes in worker processes, one row each.
+
+Whatever applies to every episode (scenarios, rule files) is checked before the pool starts;
+whatever fails inside an episode comes back as a failed row, so nothing but plain data crosses
+the pool.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import csv
+import fcntl
+import json
+import math
+import multiprocessing
+import os
+import signal
+import statistics
+import sys
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from .commands import CommandError, UsageError, options, reachable
+from .sim.generate import generate_scenarios
+from .sim.runner import METRICS, EpisodeOptions, EpisodeResult, run_episode
+from .sim.scenario import Scenario, load_scenario
+
+__all__ = ["bench", "results_table", "worker_count"]
+
+
+@dataclass(frozen=True)
+class _Job:
+    scenario: Scenario
+    planner: str
+    options: EpisodeOptions
+    out: Path
+    plots: str
+    timeout: float | None
+
+
+def _work(job: _Job) -> dict[str, Any]:
+    """One episode's metrics, or a failed row with the error: no exception crosses the pool
+    (one that does not unpickle would hang it), and one broken episode spares the others."""
+    try:
+        with _time_limit(job.timeout):
+            return _episode(job)
+    except Exception as exc:  # every failure, whatever it is, is reported in its row
+        message = (str(exc).strip().splitlines() or [""])[0]
+        return {**dict.fromkeys(METRICS, ""), "scenario": job.scenario.name,
+                "planner": job.planner, "reached": False, "stop_reason": "error", "spl": 0.0,
+                "error": f"{type(exc).__name__}: {message}".rstrip(": ")}
+
+
+@contextlib.contextmanager
+def _time_limit(seconds: float | None) -> Iterator[None]:
+    """Raise TimeoutError in this (the worker's main) thread after ``seconds``."""
+    if seconds is None:
+        yield
+        return
+
+    def expire(signum: int, frame: object) -> None:
+        raise TimeoutError(f"the episode took more than {seconds:g} s (--episode-timeout)")
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def _episode(job: _Job) -> dict[str, Any]:
+    result = run_episode(job.scenario, job.planner, job.options)
+    if job.plots == "all" or (job.plots == "failures" and not _success(result)):
+        from .sim.report import write_path_png
+
+        folder = job.out / "episodes" / f"{job.scenario.name}--{job.planner}"
+        folder.mkdir(parents=True, exist_ok=True)
+        write_path_png(result, folder)
+        (folder / "metrics.json").write_text(json.dumps(result.metrics, indent=2) + "\n")
+    return {**result.metrics, "error": ""}
+
+
+def _success(result: EpisodeResult) -> bool:
+    return result.reached and result.metrics["collisions"] == 0
+
+
+def _scenarios(args: argparse.Namespace) -> list[Scenario]:
+    found: list[Scenario] = []
+    for item in args.scenarios:
+        path = Path(item)
+        files = sorted(path.glob("*.yaml")) if path.is_dir() else [path]
+        if path.is_dir() and not files:
+            raise UsageError(f"{path}: no *.yaml scenarios in this folder")
+        found.extend(reachable(load_scenario(f)) for f in files)
+    if args.generate:
+        found.extend(generate_scenarios(*args.generate))
+    if not found:
+        raise UsageError("no scenarios: give files or folders, or --generate SEED:COUNT")
+    return found
+
+
+def bench(args: argparse.Namespace) -> int:
+    episode = options(args, args.planner)
+    scenarios = _scenarios(args)
+    out = Path(args.out)
+    with _locked(out):
+        return _bench(args, [_Job(s, p, episode, out, args.plots, args.episode_timeout)
+                             for s in scenarios for p in args.planner])
+
+
+def worker_count(requested: int | None, episodes: int) -> int:
+    """Never more processes than episodes; unless asked for more, no more than the CPUs."""
+    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    return max(1, min(requested or cpus or 1, episodes))
+
+
+@contextlib.contextmanager
+def _locked(out: Path) -> Iterator[None]:
+    """Hold ``out/.lock`` for the whole bench: two benches into one folder would both report
+    success while the second overwrote the first's rows."""
+    out.mkdir(parents=True, exist_ok=True)
+    with (out / ".lock").open("a") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise CommandError(f"{out} is in use by another robot-nav bench (it holds "
+                               f"{out / '.lock'}); wait for it or choose another --out") from None
+        yield
+
+
+def _bench(args: argparse.Namespace, jobs: list[_Job]) -> int:
+    out = jobs[0].out
+    workers = worker_count(args.workers, len(jobs))
+    print(f"{len(jobs)} episode{'s' if len(jobs) > 1 else ''} in {workers} worker "
+          f"process{'es' if workers > 1 else ''}", file=sys.stderr)
+    rows = []
+    with multiprocessing.get_context("spawn").Pool(workers) as pool:
+        for k, metrics in enumerate(pool.imap_unordered(_work, jobs), start=1):
+            rows.append(metrics)
+            done = int(30 * k / len(jobs))
+            print(f"\r[{'#' * done}{'.' * (30 - done)}] {k}/{len(jobs)} episodes",
+                  end="", file=sys.stderr, flush=True)
+    print(file=sys.stderr)
+    rows.sort(key=lambda m: (m["planner"], m["scenario"]))
+    _write_csv(rows, out / "results.csv")
+    table = results_table(rows, args.planner)
+    (out / "results.md").write_text(table)
+    print(table, end="")
+    print(f"wrote {out / 'results.csv'} and {out / 'results.md'}")
+    failed = sum(1 for m in rows if m["error"])
+    if failed:
+        print(f"robot-nav bench: {failed} of {len(rows)} episodes failed with an error (the "
+              f"error column of {out / 'results.csv'})", file=sys.stderr)
+    return 1 if failed else 0
+
+
+def _write_csv(rows: list[dict[str, Any]], path: Path) -> None:
+    fields = [k for k in METRICS if k != "rulebases"]
+    with path.open("w", newline="") as f:
+        writer = csv.DictWriter(f, [*fields, "error"], extrasaction="ignore",
+                                lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def results_table(rows: list[dict[str, Any]], planners: list[str]) -> str:
+    """A markdown table, one row per planner; failed rows (an ``error``) count as failures
+    and are left out of the measurements."""
+    lines = ["| planner | episodes | success | reached | collisions | SPL | path / oracle | "
+             "danger m | decision ms | errors |", "|---|" + "---:|" * 9]
+    for planner in planners:
+        mine = [m for m in rows if m["planner"] == planner]
+        if not mine:
+            continue
+        ran = [m for m in mine if not m.get("error")]  # a failed row has no measurements
+        reached = [m for m in ran if m["reached"]]
+        success = [m for m in reached if m["collisions"] == 0]
+        ratio = [m["path_length_m"] / m["oracle_length_m"] for m in reached
+                 if m["oracle_length_m"] > 0]
+        lines.append(
+            f"| {planner} | {len(mine)} | {len(success) / len(mine):.0%} | "
+            f"{len(reached) / len(mine):.0%} | {sum(m['collisions'] for m in ran)} | "
+            f"{statistics.mean(m['spl'] for m in mine):.2f} | "
+            f"{_mean(ratio):.2f} | {_mean([m['danger_length_m'] for m in ran]):.2f} | "
+            f"{statistics.median(m['decision_ms_median'] for m in ran) if ran else math.nan:.2f}"
+            f" | {len(mine) - len(ran)} |")
+    return "\n".join(lines) + "\n"
+
+
+def _mean(values: list[float]) -> float:
+    return statistics.mean(values) if values else math.nan
