@@ -1,7 +1,8 @@
 """The ``robot-nav`` console script (also ``python -m robot``): run, bench, generate.
 
-Exit codes: 0 success, 1 a bad scenario, rule file or input, 2 a usage error. Progress goes
-to stderr, results to stdout; no command prints a traceback for bad input.
+Exit codes: 0 success, 1 a bad scenario, rule file or input (or an internal error, reported in
+one line), 2 a usage error. Progress goes to stderr, results to stdout; no command prints a
+traceback.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from .sim.scenario import ScenarioError
 __all__ = ["main", "run"]
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+MAX_GENERATE = 10_000  # scenarios per `generate`: each takes about 0.1-0.5 s to draw and check
 
 
 def _rulebase(text: str) -> tuple[str, str]:
@@ -33,8 +35,8 @@ def _rulebase(text: str) -> tuple[str, str]:
     return name, path
 
 
-def _integer(low: int) -> Callable[[str], int]:
-    """An argparse type: an integer of at least ``low``."""
+def _integer(low: int, high: int | None = None) -> Callable[[str], int]:
+    """An argparse type: an integer of at least ``low`` (and at most ``high``)."""
     def parse(text: str) -> int:
         try:
             value = int(text)
@@ -42,6 +44,8 @@ def _integer(low: int) -> Callable[[str], int]:
             raise argparse.ArgumentTypeError(f"expected an integer, found {text!r}") from None
         if value < low:
             raise argparse.ArgumentTypeError(f"expected an integer >= {low}, found {value}")
+        if high is not None and value > high:
+            raise argparse.ArgumentTypeError(f"expected an integer <= {high}, found {value}")
         return value
     return parse
 
@@ -122,15 +126,21 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("--out", required=True, metavar="DIR")
     bench.add_argument("--generate", metavar="SEED:COUNT", type=_seed_count,
                        help="add COUNT scenarios generated from SEED")
-    bench.add_argument("--workers", type=_integer(1), default=2,
-                       help="worker processes (default 2)")
+    bench.add_argument("--workers", type=_integer(1),
+                       help="worker processes (default: one per CPU); never more than the "
+                            "episodes")
+    bench.add_argument("--episode-timeout", type=_number(0.0, above=True), metavar="SECONDS",
+                       help="give up an episode after this long: a failed row (default: none)")
     bench.add_argument("--plots", choices=("failures", "all", "none"), default="failures",
                        help="which episodes get a path.png")
     _episode_options(bench)
     gen = commands.add_parser("generate", help="write solvable random scenarios")
     gen.add_argument("--seed", type=_integer(0), required=True)
-    gen.add_argument("--count", type=_integer(1), required=True)
+    gen.add_argument("--count", type=_integer(1, MAX_GENERATE), required=True,
+                     help=f"how many, at most {MAX_GENERATE} (each is written as it is drawn)")
     gen.add_argument("--out", required=True, metavar="DIR")
+    gen.add_argument("--force", action="store_true",
+                     help="overwrite scenario files of the same names (refused otherwise)")
     return parser
 
 
@@ -141,14 +151,21 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:
         return int(exc.code or 0)
-    from . import commands
-
     try:
-        handler = {"run": commands.run, "bench": commands.bench,
+        from . import batch, commands
+    except ImportError as exc:  # e.g. pybullet missing: an installation without the sim extra
+        print(f"robot-nav: cannot start: {exc}", file=sys.stderr)
+        return EXIT_FAILED
+    try:
+        handler = {"run": commands.run, "bench": batch.bench,
                    "generate": commands.generate}[args.command]
         return handler(args)
     except fuzzyrules.RuleBaseError as exc:
         print(exc.render(), file=sys.stderr)
+        return EXIT_FAILED
+    except fuzzyrules.FuzzyRulesError as exc:  # a rule file that fails on the values it is given
+        print(f"robot-nav {args.command}: a rule file failed during the episode: {exc}",
+              file=sys.stderr)
         return EXIT_FAILED
     except (ScenarioError, UnreachableError) as exc:
         print(f"robot-nav {args.command}: {exc}", file=sys.stderr)
@@ -156,11 +173,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     except commands.UsageError as exc:
         print(f"robot-nav {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
+    except commands.CommandError as exc:
+        print(f"robot-nav {args.command}: {exc}", file=sys.stderr)
+        return EXIT_FAILED
     except OSError as exc:
         print(f"robot-nav {args.command}: {exc.filename or ''}: {exc.strerror}", file=sys.stderr)
         return EXIT_FAILED
     except KeyboardInterrupt:
         return 130
+    except Exception as exc:  # the last resort: a bug, not bad input, and still no traceback
+        first = (str(exc).strip().splitlines() or [""])[0]
+        print(f"robot-nav {args.command}: internal error: {type(exc).__name__}: {first} "
+              "(please report it, with the command line)", file=sys.stderr)
+        return EXIT_FAILED
 
 
 def run() -> None:
