@@ -24,6 +24,7 @@ SAMPLES: dict[str, Callable[[type[BaseException]], BaseException]] = {
         [Diagnostic("a.rules", 3, 5, 3, 7, "FR101", "unknown term 'tt'", hint="try 't'"),
          Diagnostic("a.rules", 4, 1, 4, 2, "FR102", "unknown input 'y'")], "source text"),
     "fuzzyrules.errors.InputError": lambda cls: cls("FR502", "unknown input 'x'"),
+    "fuzzyrules.cli.common.FileError": lambda cls: cls("a.rules", "cannot write: read-only"),
     "fuzzyrules.expressions.ExprError": lambda cls: cls("FR204", "no value",
                                                         Span.point("a.rules", 1, 2)),
 }

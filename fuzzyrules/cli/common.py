@@ -16,7 +16,11 @@ class FileError(Exception):
     """A file that cannot be read or written (exit 1, like any bad input): ``path: error: ...``."""
 
     def __init__(self, path: str, message: str) -> None:
+        self.path, self.message = path, message
         super().__init__(f"{path}: error: {message}")
+
+    def __reduce__(self) -> tuple[type[FileError], tuple[str, str]]:
+        return type(self), (self.path, self.message)
 
 
 def check_coverage_options(args: argparse.Namespace) -> None:
