@@ -7,7 +7,7 @@
 
 from __future__ import annotations
 
-from .engine import Engine, Explanation
+from .engine.engine import Engine, Explanation
 from .errors import Diagnostic, FuzzyRulesError, InputError, RuleBaseError
 from .loading import dump, load, loads
 from .model import RuleBase

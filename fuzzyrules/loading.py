@@ -5,8 +5,10 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from . import formats, semantics, syntax
+from . import formats
 from .errors import Diagnostic, RuleBaseError
+from .language import parse as syntax
+from .language import resolve as semantics
 from .model import RuleBase
 
 __all__ = ["dump", "load", "loads", "read_text"]

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Literal, TypeVar
 from .errors import Span
 
 if TYPE_CHECKING:
-    from .engine import Engine
+    from .engine.engine import Engine
 
 __all__ = [
     "ANY",
@@ -393,12 +393,12 @@ class RuleBase:
 
     def compile(self) -> Engine:
         """An immutable, thread-safe `Engine` evaluating this rule base on numpy arrays."""
-        from .engine import Engine
+        from .engine.engine import Engine
 
         return Engine(self)
 
     def __str__(self) -> str:
-        from .fmt import dumps
+        from .language.printer import dumps
 
         return dumps(self)
 

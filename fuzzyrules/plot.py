@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from . import model as m
-from .membership import FAMILIES, FloatArray
+from .engine.membership import FAMILIES, FloatArray
 from .model import InputVariable, RuleBase, Term, Universe
 
 __all__ = ["Surface", "TermPlot", "default_inputs", "surface", "term_plots", "write_plots"]

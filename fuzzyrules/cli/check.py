@@ -11,10 +11,10 @@ from __future__ import annotations
 import argparse
 from dataclasses import dataclass
 
-from ..coverage import DEFAULT_SAMPLES, DEFAULT_THRESHOLD, Coverage, coverage_by_output
+from ..analysis.coverage import DEFAULT_SAMPLES, DEFAULT_THRESHOLD, Coverage, coverage_by_output
+from ..analysis.expectations import check_expectations, expected_coverage
 from ..errors import Diagnostic, RuleBaseError, render
-from ..expectations import check_expectations, expected_coverage
-from ..lint import LintOptions, lint_text
+from ..lint.linter import LintOptions, lint_text
 from ..loading import loads, read_text
 from ..model import RuleBase
 from .common import EXIT_FAILED, EXIT_OK, check_coverage_options, existing_rule_files

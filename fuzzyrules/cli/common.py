@@ -7,7 +7,7 @@ import argparse
 import os
 from collections.abc import Sequence
 
-from ..lint import rule_files
+from ..lint.linter import rule_files
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 

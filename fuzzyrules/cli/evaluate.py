@@ -13,7 +13,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from ..engine import Engine, Explanation
+from ..engine.engine import Engine, Explanation
 from ..errors import InputError
 from ..loading import load
 from .common import EXIT_OK, UsageError

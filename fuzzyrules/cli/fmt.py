@@ -14,7 +14,7 @@ import tempfile
 from pathlib import Path
 
 from ..errors import FuzzyRulesError, RuleBaseError
-from ..formatter import format_text
+from ..language.formatter import format_text
 from ..loading import read_text
 from .common import EXIT_FAILED, EXIT_OK, UsageError, existing_rule_files
 

@@ -16,11 +16,11 @@ from typing import Any
 from urllib.parse import quote
 
 from .. import __version__
+from ..analysis.coverage import DEFAULT_SAMPLES, DEFAULT_THRESHOLD
 from ..codes import CODES
-from ..coverage import DEFAULT_SAMPLES, DEFAULT_THRESHOLD
 from ..errors import Diagnostic, Severity, render
-from ..lint import LintOptions, Report, code_severity, lint_paths
-from ..lint_registry import CHECKS
+from ..lint.check import CHECKS
+from ..lint.linter import LintOptions, Report, code_severity, lint_paths
 from .common import EXIT_FAILED, EXIT_OK, UsageError, check_coverage_options, existing_rule_files
 
 __all__ = ["register"]

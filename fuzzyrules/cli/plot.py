@@ -9,7 +9,7 @@ import argparse
 import importlib.util
 import math
 
-from ..expressions import did_you_mean
+from ..language.arithmetic import did_you_mean
 from ..loading import load
 from ..model import RuleBase
 from ..plot import DEFAULT_RESOLUTION, write_plots

@@ -13,9 +13,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .. import model as m
-from .. import semantics, syntax
 from ..errors import RuleBaseError
-from ..fmt import dumps as rules_text
+from ..language import parse as syntax
+from ..language import resolve as semantics
+from ..language.printer import dumps as rules_text
 from . import fcl, fis, fll
 from .writing import ExportError
 

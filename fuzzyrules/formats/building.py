@@ -10,11 +10,11 @@ import math
 from collections.abc import Collection, Sequence
 
 from .. import model as m
+from ..engine.formulas import check_formula
+from ..engine.membership import FAMILIES
 from ..errors import Span
-from ..expressions import ExprError, linear_form
-from ..fmt import format_expr
-from ..formulas import check_formula
-from ..membership import FAMILIES
+from ..language.arithmetic import ExprError, linear_form
+from ..language.printer import format_expr
 from .reading import Reader, Token
 
 __all__ = ["assignment", "linear", "output_term_set", "term", "universe"]

@@ -15,7 +15,7 @@ import math
 from collections.abc import Iterator
 
 from .. import model as m
-from ..fmt import format_number
+from ..language.printer import format_number
 from .fcl_lexer import CONJUNCTIONS, DISJUNCTIONS, KEYWORDS
 from .fcl_reader import loads
 from .fll_terms import write_input_term

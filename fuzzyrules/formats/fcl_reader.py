@@ -16,7 +16,7 @@ from dataclasses import dataclass, field, replace
 
 from .. import model as m
 from ..errors import Span
-from ..expressions import did_you_mean
+from ..language.arithmetic import did_you_mean
 from . import building
 from .fcl_lexer import ACCUMULATIONS, tokens
 from .fcl_rules import Condition, Vocabulary

@@ -13,8 +13,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from .. import model as m
-from ..expressions import did_you_mean
-from ..operators import HEDGES
+from ..engine.operators import HEDGES
+from ..language.arithmetic import did_you_mean
 from .fcl_lexer import ACCUMULATIONS, CONJUNCTIONS, DISJUNCTIONS, DUALS
 from .names import Names
 from .reading import MAX_NESTING, Reader, Token

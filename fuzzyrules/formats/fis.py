@@ -13,7 +13,7 @@ import math
 from collections.abc import Iterator
 
 from .. import model as m
-from ..fmt import format_number
+from ..language.printer import format_number
 from .fis_reader import MF_TYPES, loads
 from .writing import ExportError, foreign_names, output_range
 

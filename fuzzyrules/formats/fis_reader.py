@@ -17,7 +17,7 @@ from typing import Literal
 
 from .. import model as m
 from ..errors import Span
-from ..expressions import did_you_mean
+from ..language.arithmetic import did_you_mean
 from . import building
 from .names import Names, identifier
 from .reading import Failed, Reader, Token, words

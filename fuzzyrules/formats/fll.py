@@ -13,10 +13,10 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from .. import model as m
-from ..fmt import format_number
+from ..language.printer import format_number
+from .fll_formula import write_formula
 from .fll_reader import loads
 from .fll_terms import SNORMS, TNORMS, write_input_term
-from .formula import write_formula
 from .writing import ExportError, foreign_names
 
 __all__ = ["ExportError", "dumps", "loads"]

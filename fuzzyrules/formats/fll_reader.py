@@ -14,12 +14,12 @@ from typing import Literal
 
 from .. import model as m
 from ..errors import Span
-from ..expressions import did_you_mean
+from ..language.arithmetic import did_you_mean
 from . import building
+from .fll_formula import parse_formula
 from .fll_rules import InputRef, OutputRef, RuleParser
 from .fll_sections import Entry, Section, fuzzylite_identifier, sections
 from .fll_terms import OUTPUT_CLASSES, SNORMS, TNORMS, read_input_term
-from .formula import parse_formula
 from .names import Names, identifier
 from .reading import Reader, Token, words
 

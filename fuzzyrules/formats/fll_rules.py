@@ -10,8 +10,8 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 from .. import model as m
-from ..expressions import did_you_mean
-from ..operators import HEDGES
+from ..engine.operators import HEDGES
+from ..language.arithmetic import did_you_mean
 from .reading import MAX_NESTING, Reader, Token, words
 
 __all__ = ["InputRef", "OutputRef", "RuleParser"]

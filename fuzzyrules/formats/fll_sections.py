@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from ..expressions import did_you_mean
+from ..language.arithmetic import did_you_mean
 from .reading import Reader, Token
 
 __all__ = ["Entry", "Section", "fuzzylite_identifier", "sections"]

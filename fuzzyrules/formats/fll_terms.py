@@ -12,11 +12,11 @@ import re
 from collections.abc import Sequence
 
 from .. import model as m
-from ..expressions import did_you_mean
-from ..fmt import format_number
-from ..membership import FAMILIES
+from ..engine.membership import FAMILIES
+from ..language.arithmetic import did_you_mean
+from ..language.printer import format_number
 from . import building
-from .formula import write_number
+from .fll_formula import write_number
 from .reading import Reader, Token
 from .writing import ExportError
 

@@ -14,9 +14,9 @@ import re
 import unicodedata
 from collections.abc import Iterable
 
-from ..expressions import BUILTINS
+from ..language.arithmetic import BUILTINS
+from ..language.resolve import RESERVED
 from ..model import ANY
-from ..semantics import RESERVED
 
 __all__ = ["OUR_RESERVED", "Names", "identifier"]
 

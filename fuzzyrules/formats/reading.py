@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from typing import TypeVar
 
 from ..errors import Diagnostic, RuleBaseError, Span
-from ..syntax import MAX_NESTING, MAX_SOURCE_CHARS
+from ..language.parse import MAX_NESTING, MAX_SOURCE_CHARS
 
 __all__ = ["MAX_NESTING", "Failed", "Reader", "Token", "words"]
 

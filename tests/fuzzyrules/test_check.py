@@ -11,10 +11,10 @@ import pytest
 from hypothesis import given, settings
 
 import fuzzyrules
+from fuzzyrules.analysis.coverage import coverage_by_output
+from fuzzyrules.analysis.expectations import check_expectations
 from fuzzyrules.codes import CODES
-from fuzzyrules.coverage import coverage_by_output
-from fuzzyrules.expectations import check_expectations
-from fuzzyrules.lint import LintOptions, lint_text
+from fuzzyrules.lint.linter import LintOptions, lint_text
 from tests.conftest import ROOT, RULEBASES, run_cli
 from tests.fuzzyrules.random_systems import System, systems
 

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 import fuzzyrules
 from fuzzyrules import InputError
-from fuzzyrules.strengths import GeneralLayer
+from fuzzyrules.engine.strengths import GeneralLayer
 from tests.conftest import RULEBASES
 
 LINE = """\

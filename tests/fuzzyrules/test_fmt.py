@@ -11,10 +11,10 @@ from pathlib import Path
 import pytest
 
 import fuzzyrules
-from fuzzyrules import formatter
 from fuzzyrules.errors import FuzzyRulesError, RuleBaseError
-from fuzzyrules.formatter import format_text
-from fuzzyrules.lint import lint_text
+from fuzzyrules.language import formatter
+from fuzzyrules.language.formatter import format_text
+from fuzzyrules.lint.linter import lint_text
 from tests.conftest import ROOT, run_cli
 
 MESSY = (

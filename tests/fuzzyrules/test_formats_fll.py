@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 import fuzzyrules
 from fuzzyrules import RuleBaseError
-from fuzzyrules.coverage import sample_domain, strongest_by_output
+from fuzzyrules.analysis.coverage import sample_domain, strongest_by_output
 from fuzzyrules.formats import fll
 from fuzzyrules.formats.names import Names, identifier
 from tests.conftest import RULEBASES

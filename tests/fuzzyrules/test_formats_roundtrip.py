@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 import fuzzyrules
 from fuzzyrules import formats
-from fuzzyrules.coverage import sample_domain
+from fuzzyrules.analysis.coverage import sample_domain
 from fuzzyrules.formats import ExportError, fcl, fis, fll
 from tests.conftest import RULEBASES
 from tests.fuzzyrules.random_systems import System, systems

@@ -9,7 +9,7 @@ import pytest
 
 import fuzzyrules
 from fuzzyrules import RuleBaseError
-from fuzzyrules.expectations import check_expectations
+from fuzzyrules.analysis.expectations import check_expectations
 from tests.conftest import RULEBASES
 
 PRESENCE = "terms fraction on [0, 1]:\n    present = ramp(0, 1)\n"

@@ -15,12 +15,12 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from fuzzyrules import Diagnostic, loads
+from fuzzyrules.analysis.coverage import grid_domain
 from fuzzyrules.codes import CODES
-from fuzzyrules.coverage import grid_domain
-from fuzzyrules.lint import LintOptions, lint_file, lint_paths, lint_text
-from fuzzyrules.lint_docs import GENERATED_EXAMPLES, render
-from fuzzyrules.lint_docs import main as docs_main
-from fuzzyrules.lint_registry import CHECKS
+from fuzzyrules.lint.check import CHECKS
+from fuzzyrules.lint.docs import GENERATED_EXAMPLES, render
+from fuzzyrules.lint.docs import main as docs_main
+from fuzzyrules.lint.linter import LintOptions, lint_file, lint_paths, lint_text
 from tests.conftest import ROOT, RULEBASES, run_cli
 
 CASES = Path(__file__).parent / "cases"
@@ -78,7 +78,7 @@ def test_every_code_has_a_case_a_check_and_a_docs_entry() -> None:
 
 def test_the_committed_docs_are_up_to_date(tmp_path: Path) -> None:
     assert DOCS.read_text("utf-8") == render(CASES), \
-        "run: python -m fuzzyrules.lint_docs tests/fuzzyrules/cases docs/lint-codes.md"
+        "run: python -m fuzzyrules.lint.docs tests/fuzzyrules/cases docs/lint-codes.md"
     assert docs_main([str(CASES), str(DOCS), "--check"]) == 0
     stale = tmp_path / "lint-codes.md"
     assert docs_main([str(CASES), str(stale), "--check"]) == 1 and not stale.exists()

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from fuzzyrules.membership import FAMILIES
+from fuzzyrules.engine.membership import FAMILIES
 
 INF, NAN = math.inf, math.nan
 

@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from fuzzyrules.membership import FAMILIES
+from fuzzyrules.engine.membership import FAMILIES
 
 fl = pytest.importorskip("fuzzylite")
 INF, NAN = math.inf, math.nan

@@ -18,12 +18,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import fuzzyrules
-from fuzzyrules import syntax
-from fuzzyrules.coverage import DEFAULT_THRESHOLD, sample_domain, strongest_by_output
-from fuzzyrules.expectations import check_expectations, expected_coverage
-from fuzzyrules.fmt import dumps
-from fuzzyrules.formatter import format_text
-from fuzzyrules.tree import Comment
+from fuzzyrules.analysis.coverage import DEFAULT_THRESHOLD, sample_domain, strongest_by_output
+from fuzzyrules.analysis.expectations import check_expectations, expected_coverage
+from fuzzyrules.language import parse as syntax
+from fuzzyrules.language.formatter import format_text
+from fuzzyrules.language.printer import dumps
+from fuzzyrules.language.tree import Comment
 from tests.conftest import RULEBASES
 from tests.fuzzyrules.random_systems import System, systems
 

@@ -13,8 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from . import model as m
-from .errors import Span
+from .. import model as m
+from ..errors import Span
 
 __all__ = ["BUILTINS", "FUNCTIONS", "ExprError", "Function", "did_you_mean", "element_name",
            "evaluate", "linear_form"]

@@ -12,13 +12,13 @@ import math
 from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
-from . import model as m
+from .. import model as m
+from ..engine.membership import FAMILIES
+from ..engine.operators import CONJUNCTIONS, DISJUNCTIONS
+from ..errors import Diagnostic, RuleBaseError, Span
 from . import tree as t
-from .errors import Diagnostic, RuleBaseError, Span
-from .expressions import BUILTINS, ExprError, did_you_mean, evaluate
-from .membership import FAMILIES
-from .operators import CONJUNCTIONS, DISJUNCTIONS
-from .rule_semantics import Failed, RuleStatements
+from .arithmetic import BUILTINS, ExprError, did_you_mean, evaluate
+from .resolve_rules import Failed, RuleStatements
 
 __all__ = ["RESERVED", "build"]
 

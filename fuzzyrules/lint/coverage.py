@@ -7,13 +7,13 @@ from collections.abc import Iterator
 
 import numpy as np
 
-from . import model as m
-from . import tree as t
-from .coverage import coverage_by_output
-from .errors import Severity, Span
-from .expectations import expected_coverage
-from .lint_registry import Finding, LintContext, check
-from .membership import FAMILIES, FloatArray
+from .. import model as m
+from ..analysis.coverage import coverage_by_output
+from ..analysis.expectations import expected_coverage
+from ..engine.membership import FAMILIES, FloatArray
+from ..errors import Severity, Span
+from ..language import tree as t
+from .check import Finding, LintContext, check
 
 __all__: list[str] = []
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from . import model as m
+from .. import model as m
 
 __all__ = ["dumps", "format_antecedent", "format_domain", "format_expectation", "format_expr",
            "format_number", "format_rule"]

@@ -11,8 +11,8 @@ from collections.abc import Callable, Collection, Mapping
 
 import numpy as np
 
-from . import model as m
-from .expressions import BUILTINS, FUNCTIONS, ExprError, did_you_mean, element_name
+from .. import model as m
+from ..language.arithmetic import BUILTINS, FUNCTIONS, ExprError, did_you_mean, element_name
 from .membership import FloatArray
 
 __all__ = ["Formula", "check_formula", "compile_formula"]

@@ -11,13 +11,13 @@ import dataclasses
 from collections.abc import Iterator, Mapping
 from typing import Protocol
 
-from . import model as m
+from .. import model as m
+from ..engine.formulas import check_formula
+from ..engine.operators import HEDGES
+from ..errors import Span
 from . import tree as t
-from .errors import Span
-from .expressions import FUNCTIONS, ExprError, did_you_mean, element_name, linear_form
-from .fmt import format_expr
-from .formulas import check_formula
-from .operators import HEDGES
+from .arithmetic import FUNCTIONS, ExprError, did_you_mean, element_name, linear_form
+from .printer import format_expr
 
 __all__ = ["Failed", "RuleStatements"]
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import model as m
 from ..errors import Span
-from ..expressions import BUILTINS, FUNCTIONS, did_you_mean, element_name
+from ..language.arithmetic import BUILTINS, FUNCTIONS, did_you_mean, element_name
 from .reading import MAX_NESTING, Reader, Token
 
 __all__ = ["parse_formula", "write_formula", "write_number"]

@@ -10,11 +10,11 @@ from collections.abc import Hashable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
-from . import model as m
-from . import tree as t
-from .errors import Severity, Span
-from .fmt import format_expr, format_number
-from .lint_registry import Finding, LintContext, check
+from .. import model as m
+from ..errors import Severity, Span
+from ..language import tree as t
+from ..language.printer import format_expr, format_number
+from .check import Finding, LintContext, check
 
 __all__: list[str] = []
 

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .errors import Span
-from .model import Antecedent, Expr
+from ..errors import Span
+from ..model import Antecedent, Expr
 
 __all__ = [
     "BlockDecl",

@@ -13,8 +13,8 @@ from typing import NoReturn
 
 import numpy as np
 
-from . import model as m
-from .errors import InputError
+from .. import model as m
+from ..errors import InputError
 from .formulas import Formula, compile_formula
 from .membership import FloatArray
 from .operators import DISJUNCTIONS, HEDGES, NormFn

@@ -15,9 +15,9 @@ from typing import Any
 
 import numpy as np
 
-from .membership import FloatArray
-from .model import RuleBase
-from .strengths import GeneralLayer
+from ..engine.membership import FloatArray
+from ..engine.strengths import GeneralLayer
+from ..model import RuleBase
 
 __all__ = ["DEFAULT_THRESHOLD", "Coverage", "coverage_by_output", "grid_domain", "sample_domain",
            "strongest_by_output", "weakest"]

@@ -11,9 +11,9 @@ from lark import Lark, Token, Transformer, Tree, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 from lark.tree import Meta
 
-from . import model as m
+from .. import model as m
+from ..errors import Diagnostic, RuleBaseError, Span
 from . import tree as t
-from .errors import Diagnostic, RuleBaseError, Span
 
 __all__ = ["parse"]
 
@@ -24,7 +24,7 @@ MAX_DEPTH = 200  # syntax-tree levels (long chains of operators, repeated `not`)
 
 @functools.cache
 def _parser() -> Lark:
-    grammar = resources.files("fuzzyrules").joinpath("grammar.lark").read_text("utf-8")
+    grammar = resources.files("fuzzyrules.language").joinpath("grammar.lark").read_text("utf-8")
     return Lark(grammar, parser="lalr", lexer="contextual", propagate_positions=True,
                 maybe_placeholders=True)
 

@@ -13,7 +13,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from . import model as m
+from .. import model as m
 from .membership import FAMILIES, FloatArray
 from .operators import CONJUNCTIONS, DISJUNCTIONS, HEDGES, NormFn
 

@@ -13,11 +13,11 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
-from . import syntax
+from ..errors import FuzzyRulesError, RuleBaseError, Span
+from ..model import Expr
+from . import parse as syntax
 from . import tree as t
-from .errors import FuzzyRulesError, RuleBaseError, Span
-from .fmt import format_antecedent, format_expr
-from .model import Expr
+from .printer import format_antecedent, format_expr
 
 __all__ = ["INDENT", "format_text"]
 

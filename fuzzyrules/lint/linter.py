@@ -13,12 +13,15 @@ import re
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-# lint_checks and lint_coverage are imported for their @check registrations.
-from . import lint_checks, lint_coverage, semantics, syntax  # noqa: F401
-from . import tree as t
-from .errors import Diagnostic, RuleBaseError, Severity
-from .lint_registry import CHECKS, LintContext, LintOptions
-from .loading import read_text
+from ..errors import Diagnostic, RuleBaseError, Severity
+from ..language import parse as syntax
+from ..language import resolve as semantics
+from ..language import tree as t
+from ..loading import read_text
+
+# usage and coverage are imported for their @check registrations.
+from . import coverage, usage  # noqa: F401
+from .check import CHECKS, LintContext, LintOptions
 
 __all__ = ["LintOptions", "Report", "code_severity", "lint_file", "lint_paths", "lint_text",
            "rule_files"]

@@ -16,12 +16,12 @@ from typing import Any
 
 import numpy as np
 
-from . import model as m
+from .. import model as m
+from ..engine.engine import Engine
+from ..errors import InputError
+from ..language.arithmetic import BUILTINS, FUNCTIONS, element_name, evaluate
+from ..language.printer import format_expr
 from .coverage import DEFAULT_SAMPLES, Coverage, coverage_by_output
-from .engine import Engine
-from .errors import InputError
-from .expressions import BUILTINS, FUNCTIONS, element_name, evaluate
-from .fmt import format_expr
 
 __all__ = ["Outcome", "check_expectations", "expected_coverage"]
 

@@ -16,11 +16,11 @@ from typing import Any, NoReturn
 
 import numpy as np
 
+from ..errors import InputError
+from ..language.arithmetic import did_you_mean
+from ..model import Rule, RuleBase
 from .consequents import Consequents, OutputPlan
-from .errors import InputError
-from .expressions import did_you_mean
 from .membership import FloatArray
-from .model import Rule, RuleBase
 from .strengths import GeneralLayer, Layer, choose_layer
 
 __all__ = ["Engine", "Explanation", "RuleActivation"]

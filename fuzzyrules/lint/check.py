@@ -12,11 +12,11 @@ import inspect
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
-from . import model as m
-from . import tree as t
-from .codes import CODES
-from .coverage import DEFAULT_SAMPLES, DEFAULT_THRESHOLD
-from .errors import Severity, Span
+from .. import model as m
+from ..analysis.coverage import DEFAULT_SAMPLES, DEFAULT_THRESHOLD
+from ..codes import CODES
+from ..errors import Severity, Span
+from ..language import tree as t
 
 __all__ = ["CHECKS", "Check", "Finding", "LintContext", "LintOptions", "check"]
 

@@ -1,0 +1,1 @@
+"""The compiled engine: membership families, operators, rule strengths, consequents."""

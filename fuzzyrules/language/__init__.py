@@ -1,0 +1,1 @@
+"""The rule language: grammar, syntax tree, parsing, name resolution, printing."""

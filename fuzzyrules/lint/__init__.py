@@ -1,0 +1,1 @@
+"""The linter: what a check sees, the checks by family, their registry and docs."""
