@@ -10,7 +10,7 @@ from __future__ import annotations
 from .engine.engine import Engine, Explanation
 from .errors import Diagnostic, FuzzyRulesError, InputError, RuleBaseError
 from .loading import dump, load, loads
-from .model import RuleBase
+from .rule_base import RuleBase
 
 __version__ = "0.1.0"
 

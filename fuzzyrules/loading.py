@@ -9,7 +9,7 @@ from . import formats
 from .errors import Diagnostic, RuleBaseError
 from .language import parse as syntax
 from .language import resolve as semantics
-from .model import RuleBase
+from .rule_base import RuleBase
 
 __all__ = ["dump", "load", "loads", "read_text"]
 

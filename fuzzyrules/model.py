@@ -8,12 +8,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Literal, TypeVar
+from typing import Literal
 
 from .errors import Span
-
-if TYPE_CHECKING:
-    from .engine.engine import Engine
 
 __all__ = [
     "ANY",
@@ -38,7 +35,6 @@ __all__ = [
     "Point",
     "Proposition",
     "Rule",
-    "RuleBase",
     "RuleBlock",
     "Simplex",
     "Term",
@@ -354,60 +350,3 @@ class Rule:
     def label(self) -> str:
         """How messages name this rule: ``rule 7``, or ``rule at line 12`` when it has no id."""
         return f"rule {self.id}" if self.id is not None else f"rule at line {self.span.line}"
-
-
-@dataclass(frozen=True)
-class RuleBase:
-    """A whole rule file, resolved and validated. Build it with `fuzzyrules.load`/`loads`."""
-
-    name: str | None
-    inputs: tuple[InputVariable, ...]
-    outputs: tuple[OutputVariable, ...]
-    rules: tuple[Rule, ...]
-    conjunction: str = "min"
-    disjunction: str = "max"
-    constants: tuple[Constant, ...] = ()
-    term_sets: tuple[TermSet, ...] = ()
-    arrays: tuple[InputArray, ...] = ()
-    domain: tuple[Simplex, ...] = ()
-    expectations: tuple[Expectation, ...] = ()
-    blocks: tuple[RuleBlock, ...] = ()
-    path: str = field(default="<string>", compare=False)
-    source: str | None = field(default=None, compare=False, repr=False)
-
-    def input(self, name: str) -> InputVariable:
-        return _find(self.inputs, name, "input")
-
-    def output(self, name: str) -> OutputVariable:
-        return _find(self.outputs, name, "output")
-
-    def constant(self, name: str) -> Constant:
-        return _find(self.constants, name, "constant")
-
-    def operators(self, rule: Rule) -> tuple[str, str]:
-        """The conjunction and disjunction ``rule`` is evaluated with."""
-        for block in self.blocks:
-            if block.name == rule.block:
-                return block.conjunction, block.disjunction
-        return self.conjunction, self.disjunction
-
-    def compile(self) -> Engine:
-        """An immutable, thread-safe `Engine` evaluating this rule base on numpy arrays."""
-        from .engine.engine import Engine
-
-        return Engine(self)
-
-    def __str__(self) -> str:
-        from .language.printer import dumps
-
-        return dumps(self)
-
-
-_Named = TypeVar("_Named", InputVariable, OutputVariable, Constant)
-
-
-def _find(items: tuple[_Named, ...], name: str, kind: str) -> _Named:
-    for item in items:
-        if item.name == name:
-            return item
-    raise KeyError(f"no {kind} named {name!r}")

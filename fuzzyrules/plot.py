@@ -19,7 +19,8 @@ import numpy as np
 
 from . import model as m
 from .engine.membership import FAMILIES, FloatArray
-from .model import InputVariable, RuleBase, Term, Universe
+from .model import InputVariable, Term, Universe
+from .rule_base import RuleBase
 
 __all__ = ["Surface", "TermPlot", "default_inputs", "surface", "term_plots", "write_plots"]
 

@@ -17,7 +17,7 @@ import numpy as np
 
 from ..engine.membership import FloatArray
 from ..engine.strengths import GeneralLayer
-from ..model import RuleBase
+from ..rule_base import RuleBase
 
 __all__ = ["DEFAULT_THRESHOLD", "Coverage", "coverage_by_output", "grid_domain", "sample_domain",
            "strongest_by_output", "weakest"]

@@ -21,6 +21,7 @@ from ..engine.engine import Engine
 from ..errors import InputError
 from ..language.arithmetic import BUILTINS, FUNCTIONS, element_name, evaluate
 from ..language.printer import format_expr
+from ..rule_base import RuleBase
 from .coverage import DEFAULT_SAMPLES, Coverage, coverage_by_output
 
 __all__ = ["Outcome", "check_expectations", "expected_coverage"]
@@ -77,7 +78,7 @@ class Outcome:
                 f"{self._shown(k + 1)}{within}")
 
 
-def check_expectations(rb: m.RuleBase, engine: Engine | None = None, *,
+def check_expectations(rb: RuleBase, engine: Engine | None = None, *,
                        samples: int = DEFAULT_SAMPLES,
                        coverage: Mapping[str, Coverage] | None = None) -> list[Outcome]:
     """Evaluate every ``expect`` line of ``rb``, in file order; ``coverage`` may give
@@ -97,7 +98,7 @@ def check_expectations(rb: m.RuleBase, engine: Engine | None = None, *,
     return outcomes
 
 
-def expected_coverage(rb: m.RuleBase) -> float | None:
+def expected_coverage(rb: RuleBase) -> float | None:
     """The threshold a file states with ``expect coverage >= t``, if it states one."""
     for expectation in rb.expectations:
         ops, operands = expectation.operators, expectation.operands
@@ -115,7 +116,7 @@ def _holds(op: str, a: float, b: float, tolerance: float) -> bool:
 
 
 class _Evaluator:
-    def __init__(self, rb: m.RuleBase, engine: Engine, samples: int,
+    def __init__(self, rb: RuleBase, engine: Engine, samples: int,
                  coverage: Mapping[str, Coverage] | None) -> None:
         self.rb = rb
         self.engine = engine

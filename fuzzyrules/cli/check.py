@@ -16,7 +16,7 @@ from ..analysis.expectations import check_expectations, expected_coverage
 from ..errors import Diagnostic, RuleBaseError, render
 from ..lint.linter import LintOptions, lint_text
 from ..loading import loads, read_text
-from ..model import RuleBase
+from ..rule_base import RuleBase
 from .common import EXIT_FAILED, EXIT_OK, check_coverage_options, existing_rule_files
 
 __all__ = ["register"]

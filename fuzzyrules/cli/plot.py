@@ -11,8 +11,8 @@ import math
 
 from ..language.arithmetic import did_you_mean
 from ..loading import load
-from ..model import RuleBase
 from ..plot import DEFAULT_RESOLUTION, write_plots
+from ..rule_base import RuleBase
 from .common import EXIT_OK, UsageError
 
 __all__ = ["register"]

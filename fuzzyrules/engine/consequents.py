@@ -9,7 +9,7 @@ are evaluated per rule, still vectorised over points.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import NoReturn
+from typing import TYPE_CHECKING, NoReturn
 
 import numpy as np
 
@@ -18,6 +18,9 @@ from ..errors import InputError
 from .formulas import Formula, compile_formula
 from .membership import FloatArray
 from .operators import DISJUNCTIONS, HEDGES, NormFn
+
+if TYPE_CHECKING:
+    from ..rule_base import RuleBase
 
 __all__ = ["Consequents", "OutputPlan"]
 
@@ -51,13 +54,13 @@ class OutputPlan:
 class Consequents:
     """The compiled consequents of a rule base; immutable."""
 
-    def __init__(self, rb: m.RuleBase) -> None:
+    def __init__(self, rb: RuleBase) -> None:
         self.inputs = tuple(v.name for v in rb.inputs)
         self.rows = {name: i for i, name in enumerate(self.inputs)}
         self.matrix, self.outputs = self._compile(rb)
         self.simple = all(not o.special and not o.hold for o in self.outputs)
 
-    def _compile(self, rb: m.RuleBase) -> tuple[FloatArray, tuple[OutputPlan, ...]]:
+    def _compile(self, rb: RuleBase) -> tuple[FloatArray, tuple[OutputPlan, ...]]:
         columns: list[FloatArray] = []
 
         def column() -> int:
@@ -185,7 +188,7 @@ class Consequents:
                          "accept NaN")
 
     def values(self, rule: m.Rule, x: FloatArray, outputs: dict[str, FloatArray],
-               rb: m.RuleBase) -> dict[str, FloatArray]:
+               rb: RuleBase) -> dict[str, FloatArray]:
         """Each consequent's value for ``rule`` at the points of ``x`` (for explanations)."""
         names = [o.name for o in rb.outputs]
         found = {}

@@ -12,16 +12,19 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 import numpy as np
 
 from ..errors import InputError
 from ..language.arithmetic import did_you_mean
-from ..model import Rule, RuleBase
+from ..model import Rule
 from .consequents import Consequents, OutputPlan
 from .membership import FloatArray
 from .strengths import GeneralLayer, Layer, choose_layer
+
+if TYPE_CHECKING:
+    from ..rule_base import RuleBase
 
 __all__ = ["Engine", "Explanation", "RuleActivation"]
 

@@ -9,13 +9,16 @@ one numpy expression per rule.
 from __future__ import annotations
 
 from collections.abc import Iterator
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
 from .. import model as m
 from .membership import FAMILIES, FloatArray
 from .operators import CONJUNCTIONS, DISJUNCTIONS, HEDGES, NormFn
+
+if TYPE_CHECKING:
+    from ..rule_base import RuleBase
 
 __all__ = ["GaussianProductLayer", "GeneralLayer", "Layer", "choose_layer"]
 
@@ -42,7 +45,7 @@ class Layer(Protocol):
         ...
 
 
-def choose_layer(rb: m.RuleBase) -> Layer:
+def choose_layer(rb: RuleBase) -> Layer:
     fast = GaussianProductLayer.build(rb)
     return fast if fast is not None else GeneralLayer(rb)
 
@@ -68,7 +71,7 @@ class GaussianProductLayer:
         self.extra = self.n + 1
 
     @classmethod
-    def build(cls, rb: m.RuleBase) -> GaussianProductLayer | None:
+    def build(cls, rb: RuleBase) -> GaussianProductLayer | None:
         """The layer for ``rb``, or None when its rules are not Gaussian products."""
         if any(rb.operators(rule)[0] != "product" for rule in rb.rules) or not rb.rules:
             return None
@@ -131,7 +134,7 @@ class GeneralLayer:
     name = "general"
     extra = 0
 
-    def __init__(self, rb: m.RuleBase) -> None:
+    def __init__(self, rb: RuleBase) -> None:
         index = {v.name: i for i, v in enumerate(rb.inputs)}
         self.uses: dict[tuple[str, str], int] = {}
         self.literals: dict[tuple[int, tuple[str, ...]], int] = {}

@@ -12,11 +12,11 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from .. import model as m
 from ..errors import RuleBaseError
 from ..language import parse as syntax
 from ..language import resolve as semantics
 from ..language.printer import dumps as rules_text
+from ..rule_base import RuleBase
 from . import fcl, fis, fll
 from .writing import ExportError
 
@@ -27,15 +27,15 @@ __all__ = ["FORMATS", "ExportError", "Format", "dump", "dumps", "format_for", "r
 class Format:
     name: str
     extension: str
-    loads: Callable[..., m.RuleBase]
-    dumps: Callable[[m.RuleBase], str]
+    loads: Callable[..., RuleBase]
+    dumps: Callable[[RuleBase], str]
 
 
-def _rules_loads(text: str, *, path: str = "<string>") -> m.RuleBase:
+def _rules_loads(text: str, *, path: str = "<string>") -> RuleBase:
     return semantics.build(syntax.parse(text, path))
 
 
-def _rules_dumps(rb: m.RuleBase) -> str:
+def _rules_dumps(rb: RuleBase) -> str:
     """Canonical rule text that reads back as ``rb``; `ExportError` if none does."""
     for rule in rb.rules:
         for a in rule.consequents:
@@ -65,12 +65,12 @@ def format_for(path: str | os.PathLike[str]) -> Format | None:
     return FORMATS.get(Path(path).suffix.lower())
 
 
-def reads(text: str, path: str) -> m.RuleBase:
+def reads(text: str, path: str) -> RuleBase:
     """A rule base from text in the format of ``path``; unknown extensions are rule text."""
     return (format_for(path) or FORMATS[".rules"]).loads(text, path=path)
 
 
-def dumps(rb: m.RuleBase, extension: str) -> str:
+def dumps(rb: RuleBase, extension: str) -> str:
     """``rb`` as text of the format with this extension (``".fcl"``, ...)."""
     found = FORMATS.get(extension.lower())
     if found is None:
@@ -79,7 +79,7 @@ def dumps(rb: m.RuleBase, extension: str) -> str:
     return found.dumps(rb)
 
 
-def dump(rb: m.RuleBase, path: str | os.PathLike[str]) -> None:
+def dump(rb: RuleBase, path: str | os.PathLike[str]) -> None:
     """Write ``rb`` to ``path`` in the format its extension names."""
     text = dumps(rb, Path(path).suffix)
     Path(path).write_text(text, encoding="utf-8")

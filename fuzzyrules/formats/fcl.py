@@ -16,6 +16,7 @@ from collections.abc import Iterator
 
 from .. import model as m
 from ..language.printer import format_number
+from ..rule_base import RuleBase
 from .fcl_lexer import CONJUNCTIONS, DISJUNCTIONS, KEYWORDS
 from .fcl_reader import loads
 from .fll_terms import write_input_term
@@ -52,12 +53,12 @@ def _points(term: m.Term) -> list[tuple[float, float]] | None:
     return None
 
 
-def _variables(rb: m.RuleBase) -> list[m.InputVariable | m.OutputVariable]:
+def _variables(rb: RuleBase) -> list[m.InputVariable | m.OutputVariable]:
     return [*rb.inputs, *rb.outputs]
 
 
 class _Writer:
-    def __init__(self, rb: m.RuleBase, extensions: bool) -> None:
+    def __init__(self, rb: RuleBase, extensions: bool) -> None:
         self.rb, self.extensions = rb, extensions
         variables = [*(v.name for v in rb.inputs), *(o.name for o in rb.outputs)]
         self.names = foreign_names(variables, _RESERVED, fold_case=True)
@@ -207,7 +208,7 @@ class _Writer:
         return "(" + word.join(self.condition(o, rule) for o in a.operands) + ")"
 
 
-def dumps(rb: m.RuleBase, *, extensions: bool = True) -> str:
+def dumps(rb: RuleBase, *, extensions: bool = True) -> str:
     """``rb`` as FCL text; with ``extensions=False`` only standard IEC 61131-7 constructs,
     `ExportError` naming the first that is not."""
     writer = _Writer(rb, extensions)

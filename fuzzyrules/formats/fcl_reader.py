@@ -17,6 +17,7 @@ from dataclasses import dataclass, field, replace
 from .. import model as m
 from ..errors import Span
 from ..language.arithmetic import did_you_mean
+from ..rule_base import RuleBase
 from . import building
 from .fcl_lexer import ACCUMULATIONS, tokens
 from .fcl_rules import Condition, Vocabulary
@@ -341,7 +342,7 @@ def _extent(terms: tuple[m.Term, ...]) -> m.Universe:
     return m.Universe(low - 1.0, high + 1.0) if low == high else m.Universe(low, high)
 
 
-def loads(text: str, *, path: str = "<string>") -> m.RuleBase:
+def loads(text: str, *, path: str = "<string>") -> RuleBase:
     """The Takagi-Sugeno rule base written in FCL ``text``; `RuleBaseError` otherwise."""
     reader = Reader(text, path)
     try:
@@ -353,7 +354,7 @@ def loads(text: str, *, path: str = "<string>") -> m.RuleBase:
         raise reader.error() from None
 
 
-def _assemble(importer: _Import) -> m.RuleBase:
+def _assemble(importer: _Import) -> RuleBase:
     reader, at = importer.reader, importer.at
     inputs = [v for v in importer.variables.values() if not v.output]
     outputs = [v for v in importer.variables.values() if v.output]
@@ -378,7 +379,7 @@ def _assemble(importer: _Import) -> m.RuleBase:
     reader.check()
     outs = [o for o in results if o is not None]
     single = blocks[0] if len(blocks) == 1 else m.RuleBlock("", "min", "max")
-    return m.RuleBase(
+    return RuleBase(
         name=identifier(importer.system) if importer.system else None,
         inputs=tuple(v for v in variables if v is not None), outputs=tuple(outs),
         rules=tuple(rules), conjunction=single.conjunction, disjunction=single.disjunction,

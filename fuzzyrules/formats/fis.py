@@ -14,6 +14,7 @@ from collections.abc import Iterator
 
 from .. import model as m
 from ..language.printer import format_number
+from ..rule_base import RuleBase
 from .fis_reader import MF_TYPES, loads
 from .writing import ExportError, foreign_names, output_range
 
@@ -44,7 +45,7 @@ def _mf(term: m.Term, owner: str) -> str:
 
 
 class _Writer:
-    def __init__(self, rb: m.RuleBase) -> None:
+    def __init__(self, rb: RuleBase) -> None:
         self.rb = rb
         self.names = foreign_names([*(v.name for v in rb.inputs),
                                     *(o.name for o in rb.outputs)], frozenset())
@@ -169,7 +170,7 @@ class _Writer:
         return (2 if isinstance(a, m.Or) else 1), literals
 
 
-def dumps(rb: m.RuleBase) -> str:
+def dumps(rb: RuleBase) -> str:
     """``rb`` as a MATLAB ``.fis`` Sugeno system; `ExportError` if MATLAB cannot say it."""
     writer = _Writer(rb)
     lines = [*writer.system(), *writer.inputs(), *writer.outputs(), *writer.rules()]

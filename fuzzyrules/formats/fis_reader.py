@@ -18,6 +18,7 @@ from typing import Literal
 from .. import model as m
 from ..errors import Span
 from ..language.arithmetic import did_you_mean
+from ..rule_base import RuleBase
 from . import building
 from .names import Names, identifier
 from .reading import Failed, Reader, Token, words
@@ -267,7 +268,7 @@ class _Import:
         return props[0] if len(props) == 1 else node(tuple(props), span)
 
 
-def loads(text: str, *, path: str = "<string>") -> m.RuleBase:
+def loads(text: str, *, path: str = "<string>") -> RuleBase:
     """The Sugeno system written in MATLAB ``.fis`` ``text``; `RuleBaseError` otherwise."""
     reader = Reader(text, path)
     try:
@@ -278,7 +279,7 @@ def loads(text: str, *, path: str = "<string>") -> m.RuleBase:
         raise reader.error() from None
 
 
-def _assemble(importer: _Import) -> m.RuleBase:
+def _assemble(importer: _Import) -> RuleBase:
     reader = importer.reader
     system = importer.section("[System]")
     methods = importer.system()
@@ -302,7 +303,7 @@ def _assemble(importer: _Import) -> m.RuleBase:
     reader.check()
     outputs = tuple(o for o, _ in importer.outputs)
     name = _string(reader, system.values["Name"]) if "Name" in system.values else ""
-    return m.RuleBase(
+    return RuleBase(
         name=identifier(name) if name else None, inputs=tuple(importer.inputs),
         outputs=outputs, rules=tuple(rules),
         conjunction="min" if methods["AndMethod"] == "min" else "product",

@@ -14,6 +14,7 @@ from collections.abc import Iterator
 
 from .. import model as m
 from ..language.printer import format_number
+from ..rule_base import RuleBase
 from .fll_formula import write_formula
 from .fll_reader import loads
 from .fll_terms import SNORMS, TNORMS, write_input_term
@@ -38,12 +39,12 @@ def _n(value: float) -> str:
     return format_number(value)
 
 
-def _variables(rb: m.RuleBase) -> list[m.InputVariable | m.OutputVariable]:
+def _variables(rb: RuleBase) -> list[m.InputVariable | m.OutputVariable]:
     return [*rb.inputs, *rb.outputs]
 
 
 class _Writer:
-    def __init__(self, rb: m.RuleBase) -> None:
+    def __init__(self, rb: RuleBase) -> None:
         self.rb = rb
         formulas = any(a.value is None for r in rb.rules for a in r.consequents) or \
             any(t.family == "power" for v in rb.inputs for t in v.terms)
@@ -165,7 +166,7 @@ def _conclusion_groups(consequents: tuple[m.Assignment, ...]
         yield (a,)
 
 
-def dumps(rb: m.RuleBase) -> str:
+def dumps(rb: RuleBase) -> str:
     """``rb`` as FLL text that FuzzyLite evaluates as this library does."""
     writer = _Writer(rb)
     lines = [f"Engine: {rb.name or ''}".rstrip(), *writer.inputs(), *writer.outputs(),

@@ -15,6 +15,7 @@ from typing import Literal
 from .. import model as m
 from ..errors import Span
 from ..language.arithmetic import did_you_mean
+from ..rule_base import RuleBase
 from . import building
 from .fll_formula import parse_formula
 from .fll_rules import InputRef, OutputRef, RuleParser
@@ -302,7 +303,7 @@ class _Import:
         return block, rules if self.boolean(s, "enabled", True) else []
 
 
-def loads(text: str, *, path: str = "<string>") -> m.RuleBase:
+def loads(text: str, *, path: str = "<string>") -> RuleBase:
     """The Takagi-Sugeno rule base written in FLL ``text``; `RuleBaseError` otherwise."""
     reader = Reader(text, path)
     found = sections(reader)
@@ -324,7 +325,7 @@ def loads(text: str, *, path: str = "<string>") -> m.RuleBase:
 
 
 def _assemble(importer: _Import, blocks_found: list[Section], name: str | None
-              ) -> m.RuleBase:
+              ) -> RuleBase:
     reader = importer.reader
     outputs = [o.variable for o in importer.outputs.values() if o.variable is not None]
     refs = {k: OutputRef(o.name, o.enabled, o.templates) for k, o in importer.outputs.items()}
@@ -342,7 +343,7 @@ def _assemble(importer: _Import, blocks_found: list[Section], name: str | None
     single = blocks[0] if len(blocks) == 1 else m.RuleBlock("", "min", "max")
     term_sets = tuple(building.output_term_set(o.name, o.terms, o.universe)
                       for o in outputs if o.term_set is not None)
-    return m.RuleBase(
+    return RuleBase(
         name=identifier(name) if name else None, inputs=tuple(importer.variables),
         outputs=tuple(outputs), rules=tuple(rules), conjunction=single.conjunction,
         disjunction=single.disjunction, term_sets=term_sets,

@@ -7,6 +7,7 @@ from collections.abc import Iterable
 
 from .. import model as m
 from ..errors import FuzzyRulesError
+from ..rule_base import RuleBase
 from .names import Names
 
 __all__ = ["ExportError", "consequent_values", "foreign_names", "output_range"]
@@ -34,7 +35,7 @@ def foreign_names(names: Iterable[str], reserved: frozenset[str], *,
     return mapped
 
 
-def consequent_values(rb: m.RuleBase, output: str) -> list[float]:
+def consequent_values(rb: RuleBase, output: str) -> list[float]:
     """The constants of an output's consequents and terms, for a range that holds them."""
     values = [t.params[0] for t in rb.output(output).terms]
     for rule in rb.rules:
@@ -44,7 +45,7 @@ def consequent_values(rb: m.RuleBase, output: str) -> list[float]:
     return [v for v in values if math.isfinite(v)]
 
 
-def output_range(rb: m.RuleBase, output: m.OutputVariable) -> tuple[float, float]:
+def output_range(rb: RuleBase, output: m.OutputVariable) -> tuple[float, float]:
     """The output's universe, or the smallest range holding its constant consequents."""
     if output.universe is not None:
         return output.universe.low, output.universe.high

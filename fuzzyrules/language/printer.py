@@ -7,8 +7,12 @@ fewest parentheses that keep their meaning.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 from .. import model as m
+
+if TYPE_CHECKING:
+    from ..rule_base import RuleBase
 
 __all__ = ["dumps", "format_antecedent", "format_domain", "format_expectation", "format_expr",
            "format_number", "format_rule"]
@@ -113,7 +117,7 @@ def _term(term: m.Term) -> str:
     return f"    {term.name} = {term.family}({args})"
 
 
-def dumps(rb: m.RuleBase) -> str:
+def dumps(rb: RuleBase) -> str:
     """The rule base in canonical rule-language text."""
     blocks: list[list[str]] = []
     if rb.name:
@@ -136,7 +140,7 @@ def dumps(rb: m.RuleBase) -> str:
     return "\n\n".join("\n".join(b) for b in blocks if b) + "\n"
 
 
-def _rules(rb: m.RuleBase) -> list[str]:
+def _rules(rb: RuleBase) -> list[str]:
     """Rules in order, each rule block announced where it starts."""
     lines, current = [], None
     for rule in rb.rules:
@@ -161,7 +165,7 @@ def format_expectation(e: m.Expectation) -> str:
     return f"expect {' '.join(parts)}{within}"
 
 
-def _inputs(rb: m.RuleBase) -> list[list[str]]:
+def _inputs(rb: RuleBase) -> list[list[str]]:
     """Input declarations, an array once for all its elements."""
     shapes = {a.name: a.shape for a in rb.arrays}
     lines = []

@@ -16,6 +16,7 @@ from .. import model as m
 from ..engine.membership import FAMILIES
 from ..engine.operators import CONJUNCTIONS, DISJUNCTIONS
 from ..errors import Diagnostic, RuleBaseError, Span
+from ..rule_base import RuleBase
 from . import tree as t
 from .arithmetic import BUILTINS, ExprError, did_you_mean, evaluate
 from .resolve_rules import Failed, RuleStatements
@@ -33,7 +34,7 @@ MAX_ARRAY_SIZE = 10_000
 OUTSIDE_POLICIES = ("clip", "error", "allow")
 
 
-def build(doc: t.Document) -> m.RuleBase:
+def build(doc: t.Document) -> RuleBase:
     """The validated rule base of ``doc``; `RuleBaseError` listing every problem otherwise."""
     builder = _Builder(doc)
     rule_base = builder.run()
@@ -95,7 +96,7 @@ class _Builder:
 
     # --- statements --------------------------------------------------------------------
 
-    def run(self) -> m.RuleBase:
+    def run(self) -> RuleBase:
         rules: list[m.Rule] = []
         handlers: dict[type, Callable[[Any], None]] = {
             t.SystemDecl: self.system_decl,
@@ -126,7 +127,7 @@ class _Builder:
                     rules.extend(statements.table(statement))
                 elif isinstance(statement, t.ExpectDecl):
                     expectations.append(statements.expectation(statement))
-        return m.RuleBase(
+        return RuleBase(
             name=self.system.name.name if self.system else None,
             inputs=tuple(self.inputs.values()),
             outputs=tuple(self.outputs.values()),

@@ -17,6 +17,7 @@ from ..analysis.coverage import DEFAULT_SAMPLES, DEFAULT_THRESHOLD
 from ..codes import CODES
 from ..errors import Severity, Span
 from ..language import tree as t
+from ..rule_base import RuleBase
 
 __all__ = ["CHECKS", "Check", "Finding", "LintContext", "LintOptions", "check"]
 
@@ -47,7 +48,7 @@ class LintOptions:
 class LintContext:
     """What a check sees: the loaded rule base, its syntax tree (positions, comments), options."""
 
-    rb: m.RuleBase
+    rb: RuleBase
     doc: t.Document
     options: LintOptions
 

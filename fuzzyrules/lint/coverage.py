@@ -13,6 +13,7 @@ from ..analysis.expectations import expected_coverage
 from ..engine.membership import FAMILIES, FloatArray
 from ..errors import Severity, Span
 from ..language import tree as t
+from ..rule_base import RuleBase
 from .check import Finding, LintContext, check
 
 __all__: list[str] = []
@@ -20,7 +21,7 @@ __all__: list[str] = []
 _UNIVERSE_SAMPLES = 1001
 
 
-def _point_text(rb: m.RuleBase, point: dict[str, float]) -> str:
+def _point_text(rb: RuleBase, point: dict[str, float]) -> str:
     """``x=0.25, y=1``; an input array whose elements are all equal shows once: ``cell=0``."""
     parts: list[str] = []
     shown: set[str] = set()

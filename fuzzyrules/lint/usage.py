@@ -14,6 +14,7 @@ from .. import model as m
 from ..errors import Severity, Span
 from ..language import tree as t
 from ..language.printer import format_expr, format_number
+from ..rule_base import RuleBase
 from .check import Finding, LintContext, check
 
 __all__: list[str] = []
@@ -32,7 +33,7 @@ def _propositions(a: m.Antecedent) -> Iterator[m.Proposition]:
             yield from _propositions(operand)
 
 
-def _read_inputs(rb: m.RuleBase) -> set[str]:
+def _read_inputs(rb: RuleBase) -> set[str]:
     """Inputs that a condition tests or a consequent reads (a formula that indexes an input
     array counts as reading all of it)."""
     used = {p.variable for r in rb.rules for p in _propositions(r.antecedent)}
@@ -45,7 +46,7 @@ def _read_inputs(rb: m.RuleBase) -> set[str]:
     return used
 
 
-def _elements(rb: m.RuleBase, declared: t.Declared) -> list[str]:
+def _elements(rb: RuleBase, declared: t.Declared) -> list[str]:
     """The scalar inputs one declared name stands for: itself, or an array's elements."""
     name = declared.name.name
     return [v.name for v in rb.inputs if v.array == name] if declared.shape else [name]
@@ -265,7 +266,7 @@ def _key(a: m.Antecedent) -> _Key:
     return next(iter(keys)) if len(keys) == 1 else _Junction(kind, frozenset(keys))
 
 
-def _condition(rb: m.RuleBase, rule: m.Rule) -> Hashable:
+def _condition(rb: RuleBase, rule: m.Rule) -> Hashable:
     """A rule's condition with the operators that evaluate it, where they matter."""
     key = _key(rule.antecedent)
     return key if isinstance(key, tuple) else (key, rb.operators(rule))
@@ -299,7 +300,7 @@ def _say(a: m.Assignment) -> str:
     return f"{a.output} = {format_expr(a.expr) if a.expr is not None else a.formula}"
 
 
-def _same_condition(rb: m.RuleBase) -> Iterator[tuple[m.Rule, list[m.Rule]]]:
+def _same_condition(rb: RuleBase) -> Iterator[tuple[m.Rule, list[m.Rule]]]:
     """Each live rule with the live rules before it that have the same condition."""
     seen: dict[Hashable, list[m.Rule]] = {}
     for rule in rb.rules:
