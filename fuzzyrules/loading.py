@@ -8,15 +8,10 @@ from pathlib import Path
 from . import formats
 from .errors import Diagnostic, RuleBaseError
 from .language import parse as syntax
-from .language import resolve as semantics
+from .language.text import loads
 from .rule_base import RuleBase
 
 __all__ = ["dump", "load", "loads", "read_text"]
-
-
-def loads(text: str, *, path: str = "<string>") -> RuleBase:
-    """Parse and validate rule text; ``path`` names it in diagnostics."""
-    return semantics.build(syntax.parse(text, path))
 
 
 def load(path: str | os.PathLike[str]) -> RuleBase:

@@ -19,8 +19,8 @@ from .. import __version__
 from ..analysis.coverage import DEFAULT_SAMPLES, DEFAULT_THRESHOLD
 from ..codes import CODES
 from ..errors import Diagnostic, Severity, render
-from ..lint.check import CHECKS
 from ..lint.linter import LintOptions, Report, code_severity, lint_paths
+from ..lint.registry import CHECKS
 from .common import EXIT_FAILED, EXIT_OK, UsageError, check_coverage_options, existing_rule_files
 
 __all__ = ["register"]

@@ -1,6 +1,6 @@
 """Membership-function families: each a small pure function vectorised over numpy arrays.
 
-A family is registered once, under the word the rule language uses for it, with its parameter
+A family is declared once, under the word the rule language uses for it, with its parameter
 names and a validator. Values follow FuzzyLite's conventions at the edges (a triangle's peak,
 infinite shoulders), so rule bases exchanged with it evaluate the same. NaN propagates.
 """
@@ -43,25 +43,22 @@ class Family:
             return self.kernel(np.asarray(x, dtype=np.float64), *params)
 
 
-FAMILIES: dict[str, Family] = {}
-
-
 def _accept(params: Sequence[float]) -> str | None:
     return None
 
 
 def family(name: str, params: str, doc: str, *, check: Validator = _accept,
            arity: int | None = -1, infinite_ok: tuple[int, ...] = ()
-           ) -> Callable[[Kernel], Kernel]:
-    """Register ``kernel(x, *params)`` under ``name``; ``check`` explains invalid parameters."""
+           ) -> Callable[[Kernel], Family]:
+    """Make ``kernel(x, *params)`` the `Family` called ``name``; ``check`` explains invalid
+    parameters. `FAMILIES` at the end of this module lists every family."""
     names = tuple(p.strip() for p in params.split(",") if p.strip())
 
-    def register(kernel: Kernel) -> Kernel:
-        FAMILIES[name] = Family(name, names, kernel, check, doc,
-                                len(names) if arity == -1 else arity, infinite_ok)
-        return kernel
+    def make(kernel: Kernel) -> Family:
+        return Family(name, names, kernel, check, doc, len(names) if arity == -1 else arity,
+                      infinite_ok)
 
-    return register
+    return make
 
 
 def _nan_mask(x: FloatArray) -> FloatArray:
@@ -242,8 +239,8 @@ def rectangle(x: FloatArray, start: float, end: float) -> FloatArray:
         check=_positive("", "sigma_a", "", "sigma_b"))
 def gaussian_product(x: FloatArray, mean_a: float, sigma_a: float, mean_b: float,
                      sigma_b: float) -> FloatArray:
-    left = np.where(x < mean_a, gaussian(x, mean_a, sigma_a), 1.0)
-    right = np.where(x > mean_b, gaussian(x, mean_b, sigma_b), 1.0)
+    left = np.where(x < mean_a, gaussian.kernel(x, mean_a, sigma_a), 1.0)
+    right = np.where(x > mean_b, gaussian.kernel(x, mean_b, sigma_b), 1.0)
     return _nan_mask(x) * left * right
 
 
@@ -338,3 +335,30 @@ def semi_ellipse(x: FloatArray, start: float, end: float) -> FloatArray:
     radius = 0.5 * (end - start)
     curve = np.sqrt(np.maximum(radius * radius - np.square(x - (start + radius)), 0.0)) / radius
     return _nan_mask(x) * np.where((x >= start) & (x <= end), curve, 0.0)
+
+
+FAMILIES: dict[str, Family] = {f.name: f for f in (
+    gaussian,
+    triangle,
+    trapezoid,
+    bell,
+    sigmoid,
+    ramp,
+    power,
+    singleton,
+    piecewise,
+    rectangle,
+    gaussian_product,
+    sigmoid_difference,
+    sigmoid_product,
+    s_shape,
+    z_shape,
+    pi_shape,
+    cosine,
+    spike,
+    concave,
+    binary,
+    constant,
+    arc,
+    semi_ellipse,
+)}

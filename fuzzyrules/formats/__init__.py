@@ -13,9 +13,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import RuleBaseError
-from ..language import parse as syntax
-from ..language import resolve as semantics
 from ..language.printer import dumps as rules_text
+from ..language.text import loads as rules_loads
 from ..rule_base import RuleBase
 from . import fcl, fis, fll
 from .writing import ExportError
@@ -31,10 +30,6 @@ class Format:
     dumps: Callable[[RuleBase], str]
 
 
-def _rules_loads(text: str, *, path: str = "<string>") -> RuleBase:
-    return semantics.build(syntax.parse(text, path))
-
-
 def _rules_dumps(rb: RuleBase) -> str:
     """Canonical rule text that reads back as ``rb``; `ExportError` if none does."""
     for rule in rb.rules:
@@ -44,7 +39,7 @@ def _rules_dumps(rb: RuleBase) -> str:
                                   f"output terms, not on '{a.output} = ...'")
     text = rules_text(rb)
     try:
-        again = _rules_loads(text, path="<export>")
+        again = rules_loads(text, path="<export>")
     except RuleBaseError as exc:
         raise ExportError(f"the rule language cannot express this rule base: {exc}") from None
     if rules_text(again) != text:  # (models with a NaN default never compare equal)
@@ -53,7 +48,7 @@ def _rules_dumps(rb: RuleBase) -> str:
 
 
 FORMATS: dict[str, Format] = {f.extension: f for f in (
-    Format("fuzzyrules rule language", ".rules", _rules_loads, _rules_dumps),
+    Format("fuzzyrules rule language", ".rules", rules_loads, _rules_dumps),
     Format("FuzzyLite Language", ".fll", fll.loads, fll.dumps),
     Format("IEC 61131-7 Fuzzy Control Language", ".fcl", fcl.loads, fcl.dumps),
     Format("MATLAB Fuzzy Logic Toolbox", ".fis", fis.loads, fis.dumps),

@@ -15,7 +15,7 @@ import unicodedata
 from collections.abc import Iterable
 
 from ..language.arithmetic import BUILTINS
-from ..language.resolve import RESERVED
+from ..language.keywords import RESERVED
 from ..model import ANY
 
 __all__ = ["OUR_RESERVED", "Names", "identifier"]

@@ -4,29 +4,23 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Iterable
-from importlib import resources
 from typing import Any
 
-from lark import Lark, Token, Transformer, Tree, v_args
+from lark import Token, Transformer, Tree, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 from lark.tree import Meta
 
 from .. import model as m
 from ..errors import Diagnostic, RuleBaseError, Span
 from . import tree as t
+from .grammar import parser
+from .keywords import STATEMENT_STARTS
 
 __all__ = ["parse"]
 
 MAX_SOURCE_CHARS = 2_000_000
 MAX_NESTING = 64  # parentheses
 MAX_DEPTH = 200  # syntax-tree levels (long chains of operators, repeated `not`)
-
-
-@functools.cache
-def _parser() -> Lark:
-    grammar = resources.files("fuzzyrules.language").joinpath("grammar.lark").read_text("utf-8")
-    return Lark(grammar, parser="lalr", lexer="contextual", propagate_positions=True,
-                maybe_placeholders=True)
 
 
 def parse(text: str, path: str = "<string>") -> t.Document:
@@ -38,7 +32,7 @@ def parse(text: str, path: str = "<string>") -> t.Document:
     _check_nesting(text, path)
     padded = text if text.endswith("\n") else text + "\n"
     try:
-        parsed = _parser().parse(padded)
+        parsed = parser().parse(padded)
     except UnexpectedInput as exc:
         raise RuleBaseError([_syntax_diagnostic(exc, text, path)], text) from None
     _check_depth(parsed, text, path)
@@ -94,14 +88,12 @@ _WORDS = {
     "UNIT": "'deg'",
     "NOT": "'not'",
 }
-_STATEMENT_KEYWORDS = {"SYSTEM", "CONST", "TERMS", "INPUT", "OUTPUT", "RULE", "IF", "TABLE",
-                       "DOMAIN", "EXPECT", "BLOCK"}
 
 
 @functools.cache
 def _terminal_words() -> dict[str, str]:
     words = dict(_WORDS)
-    for terminal in _parser().terminals:
+    for terminal in parser().terminals:
         if terminal.name not in words and terminal.pattern.type == "str":
             words[terminal.name] = f"'{terminal.pattern.value}'"
     return words
@@ -109,7 +101,7 @@ def _terminal_words() -> dict[str, str]:
 
 def _expected_words(expected: Iterable[str]) -> str:
     names = set(expected)
-    if len(names & _STATEMENT_KEYWORDS) >= 4:
+    if len(names & STATEMENT_STARTS) >= 4:
         return ("a statement (system, const, terms, input, output, and =, or =, rule, if, "
                 "table, block, domain, expect)")
     words = sorted({_terminal_words().get(n, n.lower()) for n in names})

@@ -19,15 +19,11 @@ from ..errors import Diagnostic, RuleBaseError, Span
 from ..rule_base import RuleBase
 from . import tree as t
 from .arithmetic import BUILTINS, ExprError, did_you_mean, evaluate
+from .keywords import RESERVED
 from .resolve_rules import Failed, RuleStatements
 
-__all__ = ["RESERVED", "build"]
+__all__ = ["build"]
 
-RESERVED = frozenset({
-    "system", "const", "terms", "on", "input", "output", "rule", "if", "then", "is", "and",
-    "or", "not", "with", "deg", "table", "domain", "expect", "within", "coverage",
-    "labels", "block",
-})
 DEFUZZIFIERS = ("weighted_average", "weighted_sum")
 DOMAINS = ("simplex",)
 MAX_ARRAY_SIZE = 10_000

@@ -17,6 +17,7 @@ from ..engine.operators import HEDGES
 from ..errors import Span
 from . import tree as t
 from .arithmetic import FUNCTIONS, ExprError, did_you_mean, element_name, linear_form
+from .keywords import COVERAGE
 from .printer import format_expr
 
 __all__ = ["Failed", "RuleStatements"]
@@ -304,7 +305,7 @@ class RuleStatements:
                                        "not contain the default 0; give it a value")
 
 
-EXPECT_NAMES = ("pi", "e", "inf", "coverage")
+EXPECT_NAMES = ("pi", "e", "inf", COVERAGE)
 
 
 def _mentioned(e: m.Expr, names: set[str]) -> m.Name | None:
@@ -316,7 +317,7 @@ def _mentioned(e: m.Expr, names: set[str]) -> m.Name | None:
 
 def _mentions_coverage(e: m.Expr) -> bool:
     if isinstance(e, m.Name):
-        return e.name == "coverage"
+        return e.name == COVERAGE
     return any(_mentions_coverage(c) for c in _children(e))
 
 

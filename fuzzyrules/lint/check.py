@@ -1,8 +1,8 @@
-"""The linter's parts: its options, what a check sees, and the registry of checks by code.
+"""The linter's parts: its options, what a check sees, and what a check is.
 
-A check is a function ``(LintContext) -> Iterator[Finding]`` registered with `check`; its
-docstring is its documentation (`docs/lint-codes.md`). The registry attaches the code and the
-severity, so a check cannot report under another check's code.
+A check is a function ``(LintContext) -> Iterator[Finding]`` made a `Check` by `check`; its
+docstring is its documentation (`docs/lint-codes.md`). The `Check` attaches the code and the
+severity, so a check cannot report under another check's code; `registry` lists them all.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from ..errors import Severity, Span
 from ..language import tree as t
 from ..rule_base import RuleBase
 
-__all__ = ["CHECKS", "Check", "Finding", "LintContext", "LintOptions", "check"]
+__all__ = ["Check", "Finding", "LintContext", "LintOptions", "check"]
 
 
 @dataclass(frozen=True)
@@ -89,18 +89,13 @@ class Check:
         return inspect.cleandoc(self.run.__doc__ or "")
 
 
-CHECKS: dict[str, Check] = {}
-
-
-def check(code: str, name: str, *, severity: Severity) -> Callable[[CheckFunction],
-                                                                   CheckFunction]:
-    """Register a check under ``code``, which `codes.CODES` must list as a lint code."""
+def check(code: str, name: str, *, severity: Severity) -> Callable[[CheckFunction], Check]:
+    """Make a function the `Check` for ``code``, which `codes.CODES` must list as a lint code."""
     known = CODES.get(code)
-    if known is None or known.when != "lint" or known.name != name or code in CHECKS:
-        raise ValueError(f"{code} {name} is not an unregistered lint code of codes.CODES")
+    if known is None or known.when != "lint" or known.name != name:
+        raise ValueError(f"{code} {name} is not a lint code of codes.CODES")
 
-    def register(fn: CheckFunction) -> CheckFunction:
-        CHECKS[code] = Check(code, name, severity, fn)
-        return fn
+    def make(fn: CheckFunction) -> Check:
+        return Check(code, name, severity, fn)
 
-    return register
+    return make

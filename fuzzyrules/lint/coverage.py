@@ -16,7 +16,7 @@ from ..language import tree as t
 from ..rule_base import RuleBase
 from .check import Finding, LintContext, check
 
-__all__: list[str] = []
+__all__ = ["coverage_gap", "indistinguishable_terms", "not_epsilon_complete"]
 
 _UNIVERSE_SAMPLES = 1001
 

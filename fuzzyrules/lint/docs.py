@@ -14,8 +14,8 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..codes import CODES, Code
-from .check import CHECKS
 from .linter import code_severity
+from .registry import CHECKS
 
 __all__ = ["GENERATED_EXAMPLES", "LOAD_FIXES", "main", "render"]
 

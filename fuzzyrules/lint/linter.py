@@ -1,4 +1,4 @@
-"""The rule linter: a file's load errors, or else the findings of every registered check.
+"""The rule linter: a file's load errors, or else the findings of every check in `registry`.
 
 Diagnostics come sorted by (path, line, column, code). ``# noqa`` on a line suppresses that
 line's findings, ``# noqa: FR311, FR4`` only those codes (prefixes, as in flake8); load errors
@@ -18,10 +18,8 @@ from ..language import parse as syntax
 from ..language import resolve as semantics
 from ..language import tree as t
 from ..loading import read_text
-
-# usage and coverage are imported for their @check registrations.
-from . import coverage, usage  # noqa: F401
-from .check import CHECKS, LintContext, LintOptions
+from .check import LintContext, LintOptions
+from .registry import CHECKS
 
 __all__ = ["LintOptions", "Report", "code_severity", "lint_file", "lint_paths", "lint_text",
            "rule_files"]

@@ -17,10 +17,10 @@ from hypothesis import strategies as st
 from fuzzyrules import Diagnostic, loads
 from fuzzyrules.analysis.coverage import grid_domain
 from fuzzyrules.codes import CODES
-from fuzzyrules.lint.check import CHECKS
 from fuzzyrules.lint.docs import GENERATED_EXAMPLES, render
 from fuzzyrules.lint.docs import main as docs_main
 from fuzzyrules.lint.linter import LintOptions, lint_file, lint_paths, lint_text
+from fuzzyrules.lint.registry import CHECKS
 from tests.conftest import ROOT, RULEBASES, run_cli
 
 CASES = Path(__file__).parent / "cases"

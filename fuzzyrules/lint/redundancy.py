@@ -1,0 +1,188 @@
+"""Lint checks of rules against one another: rules that repeat, contradict, only narrow one
+another, or never fire. Conditions are compared structurally, conjunctions and disjunctions as
+sets, so ``a and b`` is the same condition as ``b and a``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Hashable, Iterator
+from dataclasses import dataclass
+
+from .. import model as m
+from ..errors import Severity
+from ..language.printer import format_expr
+from ..rule_base import RuleBase
+from .check import Finding, LintContext, check
+
+__all__ = ["conflicting_rules", "dead_rule", "duplicate_rule", "subsumed_rule"]
+
+_Literal = tuple[str, tuple[str, ...], str]  # (input, hedges, term)
+
+
+@dataclass(frozen=True)
+class _Junction:
+    kind: str  # "and" or "or"
+    operands: frozenset[_Key]
+
+
+@dataclass(frozen=True)
+class _Negation:
+    operand: _Key
+
+
+_Key = _Literal | _Junction | _Negation
+_ALWAYS: _Literal = ("", (), m.ANY)  # every unhedged `x is any`, whatever x
+
+
+def _key(a: m.Antecedent) -> _Key:
+    """A condition's structure, blind to positions and to the order and repetition of ``and``
+    and ``or`` operands; ``not (x is t)`` is ``x is not t``; ``x is any`` always holds."""
+    if isinstance(a, m.Proposition):
+        return _ALWAYS if a.term == m.ANY and not a.hedges else (a.variable, a.hedges, a.term)
+    if isinstance(a, m.Not):
+        inner = _key(a.operand)
+        return (inner[0], ("not", *inner[1]), inner[2]) if isinstance(inner, tuple) \
+            else _Negation(inner)
+    kind = "and" if isinstance(a, m.And) else "or"
+    keys: set[_Key] = set()
+    for operand in a.operands:
+        key = _key(operand)
+        keys.update(key.operands if isinstance(key, _Junction) and key.kind == kind else (key,))
+    if kind == "and" and len(keys) > 1:
+        keys.discard(_ALWAYS)  # t(1, x) = x for every t-norm
+    return next(iter(keys)) if len(keys) == 1 else _Junction(kind, frozenset(keys))
+
+
+def _condition(rb: RuleBase, rule: m.Rule) -> Hashable:
+    """A rule's condition with the operators that evaluate it, where they matter."""
+    key = _key(rule.antecedent)
+    return key if isinstance(key, tuple) else (key, rb.operators(rule))
+
+
+def _literals(a: m.Antecedent) -> frozenset[_Literal] | None:
+    """The literals of a pure conjunction (a single literal counts; `any` is none), else None."""
+    key = _key(a)
+    if isinstance(key, tuple):
+        return frozenset() if key == _ALWAYS else frozenset((key,))
+    if isinstance(key, _Junction) and key.kind == "and" \
+            and all(isinstance(k, tuple) for k in key.operands):
+        return frozenset(k for k in key.operands if isinstance(k, tuple))
+    return None
+
+
+def _value(a: m.Assignment) -> Hashable:
+    """What a consequent gives its output: its linear form or formula, and its hedges."""
+    value = (a.value.constant, tuple(sorted(a.value.coefficients))) if a.value is not None \
+        else a.formula
+    return value, a.hedges
+
+
+def _values(rule: m.Rule) -> frozenset[Hashable]:
+    return frozenset((a.output, _value(a)) for a in rule.consequents)
+
+
+def _say(a: m.Assignment) -> str:
+    if a.term is not None:
+        return " ".join([a.output, "is", *a.hedges, a.term])
+    return f"{a.output} = {format_expr(a.expr) if a.expr is not None else a.formula}"
+
+
+def _same_condition(rb: RuleBase) -> Iterator[tuple[m.Rule, list[m.Rule]]]:
+    """Each live rule with the live rules before it that have the same condition."""
+    seen: dict[Hashable, list[m.Rule]] = {}
+    for rule in rb.rules:
+        if rule.weight > 0:
+            earlier = seen.setdefault(_condition(rb, rule), [])
+            if earlier:
+                yield rule, list(earlier)
+            earlier.append(rule)
+
+
+@check("FR401", "duplicate-rule", severity=Severity.WARNING)
+def duplicate_rule(ctx: LintContext) -> Iterator[Finding]:
+    """A rule with the same condition and the same consequents as an earlier one.
+
+    It counts that rule twice (or, for an output that aggregates, changes nothing), which is
+    rarely meant and easily missed. Delete one of them; to weight a rule, write
+    ``with <weight>``.
+    """
+    for rule, earlier in _same_condition(ctx.rb):
+        twin = next((e for e in earlier if _values(e) == _values(rule)), None)
+        if twin is not None:
+            weights = f", with weight {rule.weight:g} against {twin.weight:g}" \
+                if rule.weight != twin.weight else ""
+            yield Finding(ctx.rule_span(rule),
+                          f"duplicate rule: {rule.label} repeats {twin.label}{weights}")
+
+
+@check("FR402", "conflicting-rules", severity=Severity.ERROR)
+def conflicting_rules(ctx: LintContext) -> Iterator[Finding]:
+    """Two rules with the same condition that assign one output different values.
+
+    Wherever they fire the output is a compromise neither rule states: usually one of them has
+    a wrong label or a wrong condition. Correct it, or merge the two into one rule.
+    """
+    for rule, earlier in _same_condition(ctx.rb):
+        if any(_values(e) == _values(rule) for e in earlier):
+            continue  # FR401 reports it
+        for other in earlier:
+            mine = {a.output: a for a in rule.consequents}
+            differ = [(a, mine[a.output]) for a in other.consequents
+                      if a.output in mine and _value(a) != _value(mine[a.output])]
+            if differ:
+                theirs = ", ".join(_say(a) for a, _ in differ)
+                ours = ", ".join(_say(b) for _, b in differ)
+                yield Finding(ctx.rule_span(rule),
+                              f"conflict: {other.label} and {rule.label} have the same "
+                              f"condition but assign different values ({theirs} and {ours})")
+                break
+
+
+@check("FR403", "subsumed-rule", severity=Severity.WARNING)
+def subsumed_rule(ctx: LintContext) -> Iterator[Finding]:
+    """A rule whose condition is another rule's conjunction with more literals, assigning the
+    same values with no more weight.
+
+    Wherever it fires the more general rule fires at least as strongly with the same values,
+    so it only adds weight there, which is rarely meant. Delete it, or give it other values.
+    """
+    rb = ctx.rb
+    # live conjunctions by (values, number of literals): only fewer literals can subsume
+    alike: dict[tuple[frozenset[Hashable], int], list[tuple[m.Rule, frozenset[_Literal]]]] = {}
+    for r in rb.rules:
+        if r.weight > 0 and (lits := _literals(r.antecedent)) is not None:
+            alike.setdefault((_values(r), len(lits)), []).append((r, lits))
+
+    def weaker(rule: m.Rule, literals: frozenset[_Literal], general: m.Rule,
+               fewer: frozenset[_Literal]) -> bool:
+        """Whether ``rule`` never fires more than ``general`` with the same values: any t-norm
+        of more literals is at most the same t-norm, or the minimum, of fewer."""
+        conjunction = rb.operators(general)[0]
+        return fewer < literals and rule.weight <= general.weight \
+            and (len(fewer) <= 1 or conjunction in ("min", rb.operators(rule)[0]))
+
+    for (values, size), group in alike.items():
+        fewer = [item for k in range(size) for item in alike.get((values, k), ())]
+        for rule, literals in group:
+            general = next(((g, lits) for g, lits in fewer if weaker(rule, literals, g, lits)),
+                           None)
+            if general is not None:
+                added = " and ".join(" ".join([v, "is", *hedges, term])
+                                     for v, hedges, term in sorted(literals - general[1]))
+                yield Finding(ctx.rule_span(rule),
+                              f"subsumed rule: {rule.label} narrows {general[0].label} (adding "
+                              f"'{added}') and assigns the same values")
+
+
+@check("FR404", "dead-rule", severity=Severity.WARNING)
+def dead_rule(ctx: LintContext) -> Iterator[Finding]:
+    """A rule with weight 0.
+
+    It never contributes to any output. Delete it, or give it a positive weight; to keep it
+    for reference, comment it out.
+    """
+    for rule in ctx.rb.rules:
+        if rule.weight == 0:
+            span = rule.weight_expr.span if rule.weight_expr is not None \
+                else ctx.rule_span(rule)
+            yield Finding(span, "dead rule: weight 0, so it never contributes to an output")
