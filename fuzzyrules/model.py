@@ -7,8 +7,9 @@ bases that say the same thing compare equal however they were written.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, TypeVar
 
 from .errors import Span
 
@@ -42,6 +43,8 @@ __all__ = [
     "Unary",
     "Unit",
     "Universe",
+    "fold_antecedent",
+    "propositions",
 ]
 
 NO_SPAN = Span("<generated>", 1, 1, 1, 2)
@@ -185,6 +188,26 @@ class Or:
 
 
 Antecedent = Proposition | Not | And | Or
+_R = TypeVar("_R")
+
+
+def fold_antecedent(a: Antecedent, proposition: Callable[[Proposition], _R],
+                    negation: Callable[[Not, _R], _R],
+                    junction: Callable[[And | Or, list[_R]], _R]) -> _R:
+    """``a`` folded bottom-up: each node's result made from its operands' results. The one
+    walk over antecedents, shared by the engine, the linter and the plots."""
+    if isinstance(a, Proposition):
+        return proposition(a)
+    if isinstance(a, Not):
+        return negation(a, fold_antecedent(a.operand, proposition, negation, junction))
+    return junction(a, [fold_antecedent(o, proposition, negation, junction)
+                        for o in a.operands])
+
+
+def propositions(a: Antecedent) -> tuple[Proposition, ...]:
+    """Every proposition of ``a``, left to right."""
+    return fold_antecedent(a, lambda p: (p,), lambda _, inner: inner,
+                           lambda _, parts: tuple(p for part in parts for p in part))
 
 
 # --- declarations ------------------------------------------------------------------------

@@ -85,11 +85,7 @@ def default_inputs(rb: RuleBase, output: str, fixed: Iterable[str] = ()) -> tupl
 
 
 def _variables(a: m.Antecedent) -> set[str]:
-    if isinstance(a, m.Proposition):
-        return {a.variable}
-    if isinstance(a, m.Not):
-        return _variables(a.operand)
-    return set().union(*map(_variables, a.operands))
+    return {p.variable for p in m.propositions(a)}
 
 
 def surface(rb: RuleBase, output: str, inputs: Sequence[str] | None = None,

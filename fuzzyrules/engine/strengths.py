@@ -52,14 +52,23 @@ def choose_layer(rb: RuleBase) -> Layer:
 
 def _propositions(a: m.Antecedent) -> Iterator[m.Proposition] | None:
     """The propositions of a pure conjunction, or None if ``a`` has or/not."""
-    if isinstance(a, m.Proposition):
-        return iter((a,))
-    if isinstance(a, m.And):
-        parts = [_propositions(o) for o in a.operands]
-        if any(p is None for p in parts):
-            return None
-        return (p for part in parts for p in part)  # type: ignore[union-attr]
-    return None
+    found = m.fold_antecedent(a, lambda p: (p,), lambda _n, _inner: None, _conjoined)
+    return None if found is None else iter(found)
+
+
+def _conjoined(j: m.And | m.Or, parts: list[tuple[m.Proposition, ...] | None]
+               ) -> tuple[m.Proposition, ...] | None:
+    if isinstance(j, m.Or) or any(p is None for p in parts):
+        return None
+    return tuple(p for part in parts if part is not None for p in part)
+
+
+def _negated(_: m.Not, inner: _Node) -> _Node:
+    return ("not", inner)
+
+
+def _joined(j: m.And | m.Or, parts: list[_Node]) -> _Node:
+    return ("and" if isinstance(j, m.And) else "or", tuple(parts))
 
 
 class GaussianProductLayer:
@@ -159,15 +168,13 @@ class GeneralLayer:
         self.compound = [(r, p) for r, p in enumerate(self.programs) if p[0] != "lit"]
 
     def _compile(self, a: m.Antecedent) -> _Node:
-        if isinstance(a, m.Proposition) and a.term == m.ANY:
+        return m.fold_antecedent(a, self._literal, _negated, _joined)
+
+    def _literal(self, a: m.Proposition) -> _Node:
+        if a.term == m.ANY:
             return ("any", a.hedges)
-        if isinstance(a, m.Proposition):
-            use = self.uses.setdefault((a.variable, a.term), len(self.uses))
-            return ("lit", self.literals.setdefault((use, a.hedges), len(self.literals)))
-        if isinstance(a, m.Not):
-            return ("not", self._compile(a.operand))
-        kind = "and" if isinstance(a, m.And) else "or"
-        return (kind, tuple(self._compile(o) for o in a.operands))
+        use = self.uses.setdefault((a.variable, a.term), len(self.uses))
+        return ("lit", self.literals.setdefault((use, a.hedges), len(self.literals)))
 
     def _memberships(self, block: FloatArray) -> FloatArray:
         """(literals, points): each literal's hedged membership degree."""

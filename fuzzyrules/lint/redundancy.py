@@ -37,16 +37,22 @@ _ALWAYS: _Literal = ("", (), m.ANY)  # every unhedged `x is any`, whatever x
 def _key(a: m.Antecedent) -> _Key:
     """A condition's structure, blind to positions and to the order and repetition of ``and``
     and ``or`` operands; ``not (x is t)`` is ``x is not t``; ``x is any`` always holds."""
-    if isinstance(a, m.Proposition):
-        return _ALWAYS if a.term == m.ANY and not a.hedges else (a.variable, a.hedges, a.term)
-    if isinstance(a, m.Not):
-        inner = _key(a.operand)
-        return (inner[0], ("not", *inner[1]), inner[2]) if isinstance(inner, tuple) \
-            else _Negation(inner)
+    return m.fold_antecedent(a, _literal_key, _negated_key, _junction_key)
+
+
+def _literal_key(a: m.Proposition) -> _Key:
+    return _ALWAYS if a.term == m.ANY and not a.hedges else (a.variable, a.hedges, a.term)
+
+
+def _negated_key(_: m.Not, inner: _Key) -> _Key:
+    return (inner[0], ("not", *inner[1]), inner[2]) if isinstance(inner, tuple) \
+        else _Negation(inner)
+
+
+def _junction_key(a: m.And | m.Or, operands: list[_Key]) -> _Key:
     kind = "and" if isinstance(a, m.And) else "or"
     keys: set[_Key] = set()
-    for operand in a.operands:
-        key = _key(operand)
+    for key in operands:
         keys.update(key.operands if isinstance(key, _Junction) and key.kind == kind else (key,))
     if kind == "and" and len(keys) > 1:
         keys.discard(_ALWAYS)  # t(1, x) = x for every t-norm

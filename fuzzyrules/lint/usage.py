@@ -20,20 +20,10 @@ __all__ = ["duplicate_rule_id", "output_never_assigned", "unused_constant", "unu
 # --- what is used ------------------------------------------------------------------------
 
 
-def _propositions(a: m.Antecedent) -> Iterator[m.Proposition]:
-    if isinstance(a, m.Proposition):
-        yield a
-    elif isinstance(a, m.Not):
-        yield from _propositions(a.operand)
-    else:
-        for operand in a.operands:
-            yield from _propositions(operand)
-
-
 def _read_inputs(rb: RuleBase) -> set[str]:
     """Inputs that a condition tests or a consequent reads (a formula that indexes an input
     array counts as reading all of it)."""
-    used = {p.variable for r in rb.rules for p in _propositions(r.antecedent)}
+    used = {p.variable for r in rb.rules for p in m.propositions(r.antecedent)}
     for a in (a for r in rb.rules for a in r.consequents):
         if a.value is not None:
             used.update(name for name, _ in a.value.coefficients)
@@ -93,7 +83,7 @@ def unused_term(ctx: LintContext) -> Iterator[Finding]:
     instead. Write the missing rule, or delete the term.
     """
     rb = ctx.rb
-    tested = {(p.variable, p.term) for r in rb.rules for p in _propositions(r.antecedent)}
+    tested = {(p.variable, p.term) for r in rb.rules for p in m.propositions(r.antecedent)}
     assigned = {(a.output, a.term) for r in rb.rules for a in r.consequents if a.term}
     read = _read_inputs(rb)
     written = {a.output for r in rb.rules for a in r.consequents}
@@ -143,7 +133,7 @@ def _expressions(s: t.Statement) -> Iterator[m.Expr]:
         if not isinstance(s, t.OutputDecl):
             yield from (arg for term in s.terms for arg in term.args)
     elif isinstance(s, (t.RuleDecl, t.TableDecl)):
-        yield from (i for p in _propositions(s.antecedent) for i in p.indices)
+        yield from (i for p in m.propositions(s.antecedent) for i in p.indices)
         if s.weight is not None:
             yield s.weight
     elif isinstance(s, t.ExpectDecl):
