@@ -140,7 +140,7 @@ class _Evaluator:
             a, b = self.value(e.left), self.value(e.right)
             return float({"+": a + b, "-": a - b, "*": a * b,
                           "/": a / b if b else math.nan, "^": a**b}[e.op])
-        if isinstance(e, m.Call) and e.func in self.engine.output_names:
+        if isinstance(e, m.Call) and e.func in self.engine.outputs:
             return self.output(e)
         if isinstance(e, m.Call):
             return float(FUNCTIONS[e.func].scalar(*(self.value(a) for a in e.args)))

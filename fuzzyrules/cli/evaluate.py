@@ -113,23 +113,23 @@ def _eval_csv(engine: Engine, fixed: dict[str, float], args: argparse.Namespace)
         raise InputError("FR508", f"{args.csv}: empty CSV file; expected a header of inputs")
     header = [h.strip() for h in rows[0]]
     columns: dict[str, Any] = dict(fixed)
-    for name in engine.input_names:
+    for name in engine.inputs:
         if name in header and name not in fixed:
             j = header.index(name)
             columns[name] = np.array([_cell(r, j, name, n, args.csv)
                                       for n, r in enumerate(rows[1:], start=2)])
-    missing = [n for n in engine.input_names if n not in columns]
+    missing = [n for n in engine.inputs if n not in columns]
     if missing:
         raise InputError("FR501", f"{args.csv}: no column or NAME=VALUE for input"
                          f"{'s' if len(missing) > 1 else ''} {', '.join(map(repr, missing))}")
     if not any(isinstance(v, np.ndarray) for v in columns.values()):
-        columns[engine.input_names[0]] = np.full(len(rows) - 1,
-                                                 columns[engine.input_names[0]])
+        columns[engine.inputs[0]] = np.full(len(rows) - 1,
+                                                 columns[engine.inputs[0]])
     outputs = engine.evaluate(**columns)
     writer = csv.writer(args.stdout, lineterminator="\n")
-    writer.writerow([*rows[0], *engine.output_names])
+    writer.writerow([*rows[0], *engine.outputs])
     for k, row in enumerate(rows[1:]):
-        writer.writerow([*row, *(f"{outputs[o][k]:.17g}" for o in engine.output_names)])
+        writer.writerow([*row, *(f"{outputs[o][k]:.17g}" for o in engine.outputs)])
     return EXIT_OK
 
 

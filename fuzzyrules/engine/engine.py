@@ -12,9 +12,10 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn, overload
 
 import numpy as np
+import numpy.typing as npt
 
 from ..errors import InputError
 from ..language.arithmetic import did_you_mean
@@ -52,9 +53,9 @@ class Engine:
         self.rule_base = rule_base
         self._scalars = tuple(v.name for v in rule_base.inputs)
         self._arguments = _arguments(rule_base)
-        self.input_names: tuple[str, ...] = tuple(a.name for a in self._arguments)
+        self._inputs = tuple(a.name for a in self._arguments)
         self.input_shapes: dict[str, tuple[int, ...]] = {a.name: a.shape for a in self._arguments}
-        self.output_names: tuple[str, ...] = tuple(v.name for v in rule_base.outputs)
+        self._outputs = tuple(v.name for v in rule_base.outputs)
         self._index = {a.name: a for a in self._arguments}
         self._plain = all(not a.shape for a in self._arguments)
         self._low = np.array([v.universe.low if v.outside != "allow" else -np.inf
@@ -75,11 +76,13 @@ class Engine:
 
     @property
     def inputs(self) -> tuple[str, ...]:
-        return self.input_names
+        """The keywords `evaluate` takes: plain inputs, and input arrays by their name."""
+        return self._inputs
 
     @property
     def outputs(self) -> tuple[str, ...]:
-        return self.output_names
+        """The keys of what `evaluate` returns."""
+        return self._outputs
 
     @property
     def layer(self) -> str:
@@ -88,12 +91,19 @@ class Engine:
 
     def __repr__(self) -> str:
         name = self.rule_base.name or self.rule_base.path
-        return (f"<Engine {name}: {len(self.input_names)} inputs, {len(self.output_names)} "
+        return (f"<Engine {name}: {len(self._inputs)} inputs, {len(self._outputs)} "
                 f"outputs, {len(self.rule_base.rules)} rules, {self.layer} layer>")
 
     # --- evaluation --------------------------------------------------------------------
 
-    def evaluate(self, **inputs: Any) -> dict[str, Any]:
+    @overload
+    def evaluate(self, **inputs: float) -> dict[str, float]: ...
+
+    @overload
+    def evaluate(self, **inputs: npt.ArrayLike) -> dict[str, float | FloatArray]: ...
+
+    def evaluate(self, **inputs: npt.ArrayLike
+                 ) -> dict[str, float] | dict[str, float | FloatArray]:
         """Outputs by name: floats for scalar inputs, else arrays of the broadcast shape."""
         values = self._ordered(inputs)
         if self._simple and all(isinstance(v, _SCALAR_TYPES) for v in values):
@@ -104,14 +114,16 @@ class Engine:
         if n <= BLOCK:
             results = self._block(buffer, 0, shape, carry)
         else:
-            results = [np.empty(n) for _ in self.output_names]
+            results = [np.empty(n) for _ in self._outputs]
             for start in range(0, n, BLOCK):
                 part = self._block(buffer[:, start:start + BLOCK], start, shape, carry)
                 for out, values_ in zip(results, part, strict=True):
                     out[start:start + BLOCK] = values_
         if not shape:
-            return {name: float(results[j][0]) for j, name in enumerate(self.output_names)}
-        return {name: results[j].reshape(shape) for j, name in enumerate(self.output_names)}
+            return {name: float(results[j][0]) for j, name in enumerate(self._outputs)}
+        arrays: dict[str, float | FloatArray] = {
+            name: results[j].reshape(shape) for j, name in enumerate(self._outputs)}
+        return arrays
 
     def _ordered(self, inputs: Mapping[str, Any]) -> list[Any]:
         index = self._index
@@ -120,11 +132,11 @@ class Engine:
             if unknown:
                 raise InputError("FR502", f"unknown input '{unknown[0]}'"
                                  f"{did_you_mean(unknown[0], index)}; the inputs are "
-                                 f"{_names(self.input_names)}")
-            missing = [k for k in self.input_names if k not in inputs]
+                                 f"{_names(self._inputs)}")
+            missing = [k for k in self._inputs if k not in inputs]
             raise InputError("FR501", f"missing input{'s' if len(missing) > 1 else ''} "
                              f"{_names(missing)}")
-        return [inputs[name] for name in self.input_names]
+        return [inputs[name] for name in self._inputs]
 
     def _evaluate_point(self, x: list[float]) -> dict[str, Any]:
         low, high = self._low_list, self._high_list

@@ -158,7 +158,7 @@ def test_shapes_scalars_in_floats_out_arrays_broadcast() -> None:
 def test_vectorised_evaluation_equals_a_loop_over_points(points: list[tuple[float, ...]]) -> None:
     e = fuzzyrules.load(RULEBASES / "reward.rules").compile()
     columns = np.array(points).T
-    names = e.input_names
+    names = e.inputs
     batch = e.evaluate(**dict(zip(names, columns, strict=True)))["reward"]
     loop = [e.evaluate(**dict(zip(names, p, strict=True)))["reward"] for p in points]
     np.testing.assert_allclose(batch, loop, rtol=1e-12, atol=1e-13)
@@ -198,13 +198,13 @@ def test_an_engine_is_shared_safely_between_threads() -> None:
     e = fuzzyrules.load(RULEBASES / "reward.rules").compile()
     rng = np.random.default_rng(2)
     batches = [rng.random((4, 300)) for _ in range(8)]
-    expected = [e.evaluate(**dict(zip(e.input_names, b, strict=True)))["reward"]
+    expected = [e.evaluate(**dict(zip(e.inputs, b, strict=True)))["reward"]
                 for b in batches]
     results: list[np.ndarray | None] = [None] * len(batches)
 
     def work(k: int) -> None:
         for _ in range(20):
-            results[k] = e.evaluate(**dict(zip(e.input_names, batches[k], strict=True)))["reward"]
+            results[k] = e.evaluate(**dict(zip(e.inputs, batches[k], strict=True)))["reward"]
 
     threads = [threading.Thread(target=work, args=(k,)) for k in range(len(batches))]
     for t in threads:

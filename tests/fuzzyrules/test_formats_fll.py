@@ -82,7 +82,7 @@ def our_outputs(rb: fuzzyrules.RuleBase, points: np.ndarray) -> list[np.ndarray]
     shapes = {a.name: a.shape for a in rb.arrays}
     engine = rb.compile()
     arguments = {}
-    for name in engine.input_names:
+    for name in engine.inputs:
         rows = [i for i, v in enumerate(rb.inputs) if name in (v.name, v.array)]
         values = points[rows]
         arguments[name] = values.T.reshape(-1, *shapes[name]) if name in shapes else values[0]

@@ -58,7 +58,7 @@ def test_input_arrays_evaluate_from_arrays_with_batch_dimensions() -> None:
               "rule a: if cell[0, 2] is present then y = 10\n"
               "rule b: if cell[1, 0] is present then y = 2 * cell[1, 0] + 1\n")
     e = rb.compile()
-    assert e.input_names == ("cell",) and e.input_shapes == {"cell": (2, 3)}
+    assert e.inputs == ("cell",) and e.input_shapes == {"cell": (2, 3)}
     grid = np.zeros((2, 3))
     grid[0, 2], grid[1, 0] = 0.5, 0.25
     expected = 0.5 * 10 + 0.25 * (2 * 0.25 + 1)
