@@ -5,16 +5,13 @@ from __future__ import annotations
 import os
 import stat
 
-from . import formats, semantics, syntax
+from . import formats
 from .errors import Diagnostic, RuleBaseError
-from .model import RuleBase
+from .language import parse as syntax
+from .language.text import loads
+from .rule_base import RuleBase
 
 __all__ = ["TooLarge", "dump", "load", "loads", "read_bounded", "read_text"]
-
-
-def loads(text: str, *, path: str = "<string>") -> RuleBase:
-    """Parse and validate rule text; ``path`` names it in diagnostics."""
-    return semantics.build(syntax.parse(text, path))
 
 
 def load(path: str | os.PathLike[str]) -> RuleBase:

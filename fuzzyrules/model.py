@@ -7,13 +7,11 @@ bases that say the same thing compare equal however they were written.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Literal, TypeVar
+from typing import Literal, TypeVar
 
 from .errors import Span
-
-if TYPE_CHECKING:
-    from .engine import Engine
 
 __all__ = [
     "ANY",
@@ -38,7 +36,6 @@ __all__ = [
     "Point",
     "Proposition",
     "Rule",
-    "RuleBase",
     "RuleBlock",
     "Simplex",
     "Term",
@@ -46,6 +43,8 @@ __all__ = [
     "Unary",
     "Unit",
     "Universe",
+    "fold_antecedent",
+    "propositions",
 ]
 
 NO_SPAN = Span("<generated>", 1, 1, 1, 2)
@@ -189,6 +188,26 @@ class Or:
 
 
 Antecedent = Proposition | Not | And | Or
+_R = TypeVar("_R")
+
+
+def fold_antecedent(a: Antecedent, proposition: Callable[[Proposition], _R],
+                    negation: Callable[[Not, _R], _R],
+                    junction: Callable[[And | Or, list[_R]], _R]) -> _R:
+    """``a`` folded bottom-up: each node's result made from its operands' results. The one
+    walk over antecedents, shared by the engine, the linter and the plots."""
+    if isinstance(a, Proposition):
+        return proposition(a)
+    if isinstance(a, Not):
+        return negation(a, fold_antecedent(a.operand, proposition, negation, junction))
+    return junction(a, [fold_antecedent(o, proposition, negation, junction)
+                        for o in a.operands])
+
+
+def propositions(a: Antecedent) -> tuple[Proposition, ...]:
+    """Every proposition of ``a``, left to right."""
+    return fold_antecedent(a, lambda p: (p,), lambda _, inner: inner,
+                           lambda _, parts: tuple(p for part in parts for p in part))
 
 
 # --- declarations ------------------------------------------------------------------------
@@ -354,60 +373,3 @@ class Rule:
     def label(self) -> str:
         """How messages name this rule: ``rule 7``, or ``rule at line 12`` when it has no id."""
         return f"rule {self.id}" if self.id is not None else f"rule at line {self.span.line}"
-
-
-@dataclass(frozen=True)
-class RuleBase:
-    """A whole rule file, resolved and validated. Build it with `fuzzyrules.load`/`loads`."""
-
-    name: str | None
-    inputs: tuple[InputVariable, ...]
-    outputs: tuple[OutputVariable, ...]
-    rules: tuple[Rule, ...]
-    conjunction: str = "min"
-    disjunction: str = "max"
-    constants: tuple[Constant, ...] = ()
-    term_sets: tuple[TermSet, ...] = ()
-    arrays: tuple[InputArray, ...] = ()
-    domain: tuple[Simplex, ...] = ()
-    expectations: tuple[Expectation, ...] = ()
-    blocks: tuple[RuleBlock, ...] = ()
-    path: str = field(default="<string>", compare=False)
-    source: str | None = field(default=None, compare=False, repr=False)
-
-    def input(self, name: str) -> InputVariable:
-        return _find(self.inputs, name, "input")
-
-    def output(self, name: str) -> OutputVariable:
-        return _find(self.outputs, name, "output")
-
-    def constant(self, name: str) -> Constant:
-        return _find(self.constants, name, "constant")
-
-    def operators(self, rule: Rule) -> tuple[str, str]:
-        """The conjunction and disjunction ``rule`` is evaluated with."""
-        for block in self.blocks:
-            if block.name == rule.block:
-                return block.conjunction, block.disjunction
-        return self.conjunction, self.disjunction
-
-    def compile(self) -> Engine:
-        """An immutable, thread-safe `Engine` evaluating this rule base on numpy arrays."""
-        from .engine import Engine
-
-        return Engine(self)
-
-    def __str__(self) -> str:
-        from .fmt import dumps
-
-        return dumps(self)
-
-
-_Named = TypeVar("_Named", InputVariable, OutputVariable, Constant)
-
-
-def _find(items: tuple[_Named, ...], name: str, kind: str) -> _Named:
-    for item in items:
-        if item.name == name:
-            return item
-    raise KeyError(f"no {kind} named {name!r}")

@@ -18,8 +18,9 @@ from typing import Any
 import numpy as np
 
 from . import model as m
-from .membership import FAMILIES, FloatArray
-from .model import InputVariable, RuleBase, Term, Universe
+from .engine.membership import FAMILIES, FloatArray
+from .model import InputVariable, Term, Universe
+from .rule_base import RuleBase
 
 __all__ = ["Surface", "TermPlot", "default_inputs", "surface", "term_plots", "write_plots"]
 
@@ -84,11 +85,7 @@ def default_inputs(rb: RuleBase, output: str, fixed: Iterable[str] = ()) -> tupl
 
 
 def _variables(a: m.Antecedent) -> set[str]:
-    if isinstance(a, m.Proposition):
-        return {a.variable}
-    if isinstance(a, m.Not):
-        return _variables(a.operand)
-    return set().union(*map(_variables, a.operands))
+    return {p.variable for p in m.propositions(a)}
 
 
 def surface(rb: RuleBase, output: str, inputs: Sequence[str] | None = None,

@@ -12,12 +12,12 @@ import argparse
 from dataclasses import dataclass
 
 from .. import formats
-from ..coverage import DEFAULT_SAMPLES, DEFAULT_THRESHOLD, Coverage, coverage_by_output
+from ..analysis.coverage import DEFAULT_SAMPLES, DEFAULT_THRESHOLD, Coverage, coverage_by_output
+from ..analysis.expectations import check_expectations, expected_coverage
 from ..errors import Diagnostic, RuleBaseError, render
-from ..expectations import check_expectations, expected_coverage
-from ..lint import LintOptions, lint_text, rule_files
+from ..lint.linter import LintOptions, lint_text, rule_files
 from ..loading import read_text
-from ..model import RuleBase
+from ..rule_base import RuleBase
 from .common import EXIT_FAILED, EXIT_OK, check_coverage_options
 
 __all__ = ["register"]

@@ -13,10 +13,10 @@ import sys
 
 from .. import formats
 from ..errors import FuzzyRulesError, RuleBaseError
-from ..formatter import format_text
-from ..lint import rule_files
+from ..language.formatter import format_text
+from ..language.parse import MAX_SOURCE_CHARS
+from ..lint.linter import rule_files
 from ..loading import read_text
-from ..syntax import MAX_SOURCE_CHARS
 from .atomic import write_atomically
 from .common import EXIT_FAILED, EXIT_OK, FileError, UsageError
 

@@ -9,10 +9,10 @@ import argparse
 import importlib.util
 import math
 
-from ..expressions import did_you_mean
+from ..language.arithmetic import did_you_mean
 from ..loading import load
-from ..model import RuleBase
 from ..plot import DEFAULT_RESOLUTION, write_plots
+from ..rule_base import RuleBase
 from .common import EXIT_OK, UsageError
 
 __all__ = ["register"]

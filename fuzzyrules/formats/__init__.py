@@ -12,10 +12,10 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from .. import model as m
-from .. import semantics, syntax
 from ..errors import RuleBaseError
-from ..fmt import dumps as rules_text
+from ..language.printer import dumps as rules_text
+from ..language.text import loads as rules_loads
+from ..rule_base import RuleBase
 from . import fcl, fis, fll
 from .writing import ExportError
 
@@ -26,15 +26,11 @@ __all__ = ["FORMATS", "ExportError", "Format", "dump", "dumps", "format_for", "r
 class Format:
     name: str
     extension: str
-    loads: Callable[..., m.RuleBase]
-    dumps: Callable[[m.RuleBase], str]
+    loads: Callable[..., RuleBase]
+    dumps: Callable[[RuleBase], str]
 
 
-def _rules_loads(text: str, *, path: str = "<string>") -> m.RuleBase:
-    return semantics.build(syntax.parse(text, path))
-
-
-def _rules_dumps(rb: m.RuleBase) -> str:
+def _rules_dumps(rb: RuleBase) -> str:
     """Canonical rule text that reads back as ``rb``; `ExportError` if none does."""
     for rule in rb.rules:
         for a in rule.consequents:
@@ -43,7 +39,7 @@ def _rules_dumps(rb: m.RuleBase) -> str:
                                   f"output terms, not on '{a.output} = ...'")
     text = rules_text(rb)
     try:
-        again = _rules_loads(text, path="<export>")
+        again = rules_loads(text, path="<export>")
     except RuleBaseError as exc:
         raise ExportError(f"the rule language cannot express this rule base: {exc}") from None
     if rules_text(again) != text:  # (models with a NaN default never compare equal)
@@ -52,7 +48,7 @@ def _rules_dumps(rb: m.RuleBase) -> str:
 
 
 FORMATS: dict[str, Format] = {f.extension: f for f in (
-    Format("fuzzyrules rule language", ".rules", _rules_loads, _rules_dumps),
+    Format("fuzzyrules rule language", ".rules", rules_loads, _rules_dumps),
     Format("FuzzyLite Language", ".fll", fll.loads, fll.dumps),
     Format("IEC 61131-7 Fuzzy Control Language", ".fcl", fcl.loads, fcl.dumps),
     Format("MATLAB Fuzzy Logic Toolbox", ".fis", fis.loads, fis.dumps),
@@ -64,12 +60,12 @@ def format_for(path: str | os.PathLike[str]) -> Format | None:
     return FORMATS.get(Path(path).suffix.lower())
 
 
-def reads(text: str, path: str) -> m.RuleBase:
+def reads(text: str, path: str) -> RuleBase:
     """A rule base from text in the format of ``path``; unknown extensions are rule text."""
     return (format_for(path) or FORMATS[".rules"]).loads(text, path=path)
 
 
-def dumps(rb: m.RuleBase, extension: str) -> str:
+def dumps(rb: RuleBase, extension: str) -> str:
     """``rb`` as text of the format with this extension (``".fcl"``, ...)."""
     found = FORMATS.get(extension.lower())
     if found is None:
@@ -78,7 +74,7 @@ def dumps(rb: m.RuleBase, extension: str) -> str:
     return found.dumps(rb)
 
 
-def dump(rb: m.RuleBase, path: str | os.PathLike[str]) -> None:
+def dump(rb: RuleBase, path: str | os.PathLike[str]) -> None:
     """Write ``rb`` to ``path`` in the format its extension names."""
     text = dumps(rb, Path(path).suffix)
     Path(path).write_text(text, encoding="utf-8")

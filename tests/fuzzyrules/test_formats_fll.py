@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 import fuzzyrules
 from fuzzyrules import RuleBaseError
-from fuzzyrules.coverage import sample_domain, strongest_by_output
+from fuzzyrules.analysis.coverage import sample_domain, strongest_by_output
 from fuzzyrules.formats import fll
 from fuzzyrules.formats.names import Names, identifier
 from tests.conftest import RULEBASES
@@ -82,7 +82,7 @@ def our_outputs(rb: fuzzyrules.RuleBase, points: np.ndarray) -> list[np.ndarray]
     shapes = {a.name: a.shape for a in rb.arrays}
     engine = rb.compile()
     arguments = {}
-    for name in engine.input_names:
+    for name in engine.inputs:
         rows = [i for i, v in enumerate(rb.inputs) if name in (v.name, v.array)]
         values = points[rows]
         arguments[name] = values.T.reshape(-1, *shapes[name]) if name in shapes else values[0]

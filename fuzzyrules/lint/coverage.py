@@ -7,20 +7,21 @@ from collections.abc import Iterator
 
 import numpy as np
 
-from . import model as m
-from . import tree as t
-from .coverage import coverage_by_output
-from .errors import Severity, Span
-from .expectations import expected_coverage
-from .lint_registry import Finding, LintContext, check
-from .membership import FAMILIES, FloatArray
+from .. import model as m
+from ..analysis.coverage import coverage_by_output
+from ..analysis.expectations import expected_coverage
+from ..engine.membership import FAMILIES, FloatArray
+from ..errors import Severity, Span
+from ..language import tree as t
+from ..rule_base import RuleBase
+from .check import Finding, LintContext, check
 
-__all__: list[str] = []
+__all__ = ["coverage_gap", "indistinguishable_terms", "not_epsilon_complete"]
 
 _UNIVERSE_SAMPLES = 1001
 
 
-def _point_text(rb: m.RuleBase, point: dict[str, float]) -> str:
+def _point_text(rb: RuleBase, point: dict[str, float]) -> str:
     """``x=0.25, y=1``; an input array whose elements are all equal shows once: ``cell=0``."""
     parts: list[str] = []
     shown: set[str] = set()

@@ -16,12 +16,13 @@ from typing import Any
 
 import numpy as np
 
-from . import model as m
+from .. import model as m
+from ..engine.engine import Engine
+from ..errors import InputError
+from ..language.arithmetic import BUILTINS, FUNCTIONS, element_name, evaluate
+from ..language.printer import format_expr
+from ..rule_base import RuleBase
 from .coverage import DEFAULT_SAMPLES, Coverage, coverage_by_output
-from .engine import Engine
-from .errors import InputError
-from .expressions import BUILTINS, FUNCTIONS, element_name, evaluate
-from .fmt import format_expr
 
 __all__ = ["Outcome", "check_expectations", "expected_coverage"]
 
@@ -77,7 +78,7 @@ class Outcome:
                 f"{self._shown(k + 1)}{within}")
 
 
-def check_expectations(rb: m.RuleBase, engine: Engine | None = None, *,
+def check_expectations(rb: RuleBase, engine: Engine | None = None, *,
                        samples: int = DEFAULT_SAMPLES,
                        coverage: Mapping[str, Coverage] | None = None) -> list[Outcome]:
     """Evaluate every ``expect`` line of ``rb``, in file order; ``coverage`` may give
@@ -97,7 +98,7 @@ def check_expectations(rb: m.RuleBase, engine: Engine | None = None, *,
     return outcomes
 
 
-def expected_coverage(rb: m.RuleBase) -> float | None:
+def expected_coverage(rb: RuleBase) -> float | None:
     """The threshold a file states with ``expect coverage >= t``, if it states one."""
     for expectation in rb.expectations:
         ops, operands = expectation.operators, expectation.operands
@@ -115,7 +116,7 @@ def _holds(op: str, a: float, b: float, tolerance: float) -> bool:
 
 
 class _Evaluator:
-    def __init__(self, rb: m.RuleBase, engine: Engine, samples: int,
+    def __init__(self, rb: RuleBase, engine: Engine, samples: int,
                  coverage: Mapping[str, Coverage] | None) -> None:
         self.rb = rb
         self.engine = engine
@@ -139,7 +140,7 @@ class _Evaluator:
             a, b = self.value(e.left), self.value(e.right)
             return float({"+": a + b, "-": a - b, "*": a * b,
                           "/": a / b if b else math.nan, "^": a**b}[e.op])
-        if isinstance(e, m.Call) and e.func in self.engine.output_names:
+        if isinstance(e, m.Call) and e.func in self.engine.outputs:
             return self.output(e)
         if isinstance(e, m.Call):
             return float(FUNCTIONS[e.func].scalar(*(self.value(a) for a in e.args)))

@@ -1,4 +1,4 @@
-"""The rule linter: a file's load errors, or else the findings of every registered check.
+"""The rule linter: a file's load errors, or else the findings of every check in `registry`.
 
 Diagnostics come sorted by (path, line, column, code). ``# noqa`` on a line suppresses that
 line's findings, ``# noqa: FR311, FR4`` only those codes (prefixes, as in flake8); load errors
@@ -13,13 +13,16 @@ import re
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-# lint_checks and lint_coverage are imported for their @check registrations.
-from . import formats, lint_checks, lint_coverage, semantics, syntax  # noqa: F401
-from . import model as m
-from . import tree as t
-from .errors import Diagnostic, RuleBaseError, Severity
-from .lint_registry import CHECKS, LintContext, LintOptions
-from .loading import read_text
+from .. import formats
+from .. import model as m
+from ..errors import Diagnostic, RuleBaseError, Severity
+from ..language import parse as syntax
+from ..language import resolve as semantics
+from ..language import tree as t
+from ..loading import read_text
+from ..rule_base import RuleBase
+from .check import LintContext, LintOptions
+from .registry import CHECKS
 
 __all__ = ["LintOptions", "Report", "code_severity", "lint_file", "lint_paths", "lint_text",
            "rule_files"]
@@ -92,7 +95,7 @@ def rule_files(paths: Iterable[str]) -> list[str]:
     return sorted(dict.fromkeys(found))
 
 
-def _declarations(rb: m.RuleBase, text: str, path: str) -> t.Document:
+def _declarations(rb: RuleBase, text: str, path: str) -> t.Document:
     """A foreign file's inputs as the rule language would declare them, each with its own terms
     at the positions the model has, so the checks that read declarations (unused inputs and
     terms, epsilon-completeness, similar terms) see them. Foreign files have no ``# noqa``."""
