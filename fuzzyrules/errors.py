@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import enum
+import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
@@ -79,10 +80,10 @@ def render(diagnostic: Diagnostic, source: str | None, *, context: bool = True) 
         text += f"\n  hint: {diagnostic.hint}"
     if not context or source is None:
         return text
-    lines = source.split("\n")  # the parser counts lines by newlines only
+    lines = re.split(r"\r\n|\r|\n", source)  # the parser's line ends
     if not 1 <= diagnostic.line <= len(lines):
         return text
-    line = lines[diagnostic.line - 1].rstrip("\r")
+    line = lines[diagnostic.line - 1]
     start = max(diagnostic.column - 1, 0)
     if diagnostic.end_line == diagnostic.line:
         width = max(diagnostic.end_column - diagnostic.column, 1)

@@ -38,7 +38,7 @@ class _Piece:
 def format_text(text: str, path: str = "<string>") -> str:
     """``text`` in canonical form, its comments kept; `RuleBaseError` if it does not parse."""
     doc = syntax.parse(text, path)
-    lines = text.split("\n")  # the parser counts lines by "\n" alone
+    lines = doc.source.split("\n")  # the parser's lines (a lone CR is already a LF)
     pieces = [p for s in doc.statements for p in _pieces(s, lines)]
     formatted = _layout(pieces, doc.comments, lines)
     _verify(doc, formatted, path)

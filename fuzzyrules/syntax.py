@@ -14,12 +14,9 @@ from lark.tree import Meta
 from . import model as m
 from . import tree as t
 from .errors import Diagnostic, RuleBaseError, Span
+from .limits import MAX_DEPTH, MAX_NESTING, MAX_SOURCE_CHARS, line_breaks, prescan
 
-__all__ = ["parse"]
-
-MAX_SOURCE_CHARS = 2_000_000
-MAX_NESTING = 64  # parentheses
-MAX_DEPTH = 200  # syntax-tree levels (long chains of operators, repeated `not`)
+__all__ = ["MAX_NESTING", "MAX_SOURCE_CHARS", "parse"]
 
 
 @functools.cache
@@ -30,12 +27,17 @@ def _parser() -> Lark:
 
 
 def parse(text: str, path: str = "<string>") -> t.Document:
-    """Parse rule text into a `tree.Document`; raise `RuleBaseError` (FR0xx) on bad syntax."""
+    """Parse rule text into a `tree.Document`; raise `RuleBaseError` (FR0xx) on bad syntax.
+
+    A lone CR ends a line as LF and CR LF do; the document keeps the text with each lone CR
+    made LF, so its lines are the parser's lines.
+    """
+    text = line_breaks(text)
     if len(text) > MAX_SOURCE_CHARS:
         raise RuleBaseError([Diagnostic(path, 1, 1, 1, 2, "FR005",
                                         f"file too large: {len(text):,} characters, "
                                         f"the limit is {MAX_SOURCE_CHARS:,}")], text)
-    _check_nesting(text, path)
+    prescan(text, path)
     padded = text if text.endswith("\n") else text + "\n"
     try:
         parsed = _parser().parse(padded)
@@ -44,21 +46,6 @@ def parse(text: str, path: str = "<string>") -> t.Document:
     _check_depth(parsed, text, path)
     statements = _Builder(path).transform(parsed).children
     return t.Document(path, text, tuple(statements), tuple(_comments(text)))
-
-
-def _check_nesting(text: str, path: str) -> None:
-    """Refuse absurd parenthesis depth before the parser recurses into it."""
-    depth = 0
-    for lineno, line in enumerate(text.split("\n"), start=1):
-        for col, ch in enumerate(line.split("#", 1)[0], start=1):
-            if ch == "(":
-                depth += 1
-                if depth > MAX_NESTING:
-                    raise RuleBaseError([Diagnostic(
-                        path, lineno, col, lineno, col + 1, "FR006",
-                        f"parentheses nested deeper than {MAX_NESTING} levels")], text)
-            elif ch == ")":
-                depth = max(depth - 1, 0)
 
 
 def _check_depth(parsed: Tree[Token], text: str, path: str) -> None:

@@ -111,7 +111,7 @@ class _Parser:
             self.expect(")")
             return inner
         if re.fullmatch(_NUMBER, token.text):
-            return m.Num(float(token.text), "", self.reader.span(token))
+            return m.Num(self.reader.number(token), "", self.reader.span(token))
         if not re.fullmatch(_NAME, token.text):
             raise self.reader.fail(token, "FR001", f"expected an operand, found '{token.text}'")
         if self.peek() == "(":

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from typing import TypeVar
 
 from ..errors import Diagnostic, RuleBaseError, Span
-from ..syntax import MAX_NESTING, MAX_SOURCE_CHARS
+from ..limits import MAX_NESTING, MAX_SOURCE_CHARS, number_problem
 
 __all__ = ["MAX_NESTING", "Failed", "Reader", "Token", "words"]
 
@@ -86,11 +86,21 @@ class Reader:
         return RuleBaseError(sorted(self.diagnostics, key=Diagnostic.sort_key), self.text)
 
     def number(self, token: Token, what: str = "a number") -> float:
-        """The value of a numeric token (``nan`` and ``inf`` included, as FuzzyLite reads them)."""
+        """The value of a numeric token (``nan`` and ``inf`` included, as FuzzyLite reads them).
+
+        A literal that overflows to infinity (``1e999``) or is longer than a number needs is
+        refused as in rule files; only a spelled-out ``inf`` is infinite.
+        """
+        text = token.text
         try:
-            return float(token.text)
+            value = float(text)
         except ValueError:
-            raise self.fail(token, "FR001", f"expected {what}, found '{token.text}'") from None
+            raise self.fail(token, "FR001", f"expected {what}, found '{text[:40]}'") from None
+        if "n" not in text.lower():  # not nan, inf or infinity: a literal with digits
+            problem = number_problem(text.lstrip("+-"))
+            if problem is not None:
+                raise self.fail(token, *problem)
+        return value
 
     def end_of_file(self) -> Token:
         lines = self.text.splitlines() or [""]
