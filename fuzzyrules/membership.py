@@ -14,6 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from .limits import MAX_SCALE, MIN_SCALE
+
 __all__ = ["FAMILIES", "Family", "FloatArray", "family"]
 
 FloatArray = npt.NDArray[np.float64]
@@ -51,17 +53,36 @@ def _accept(params: Sequence[float]) -> str | None:
 
 
 def family(name: str, params: str, doc: str, *, check: Validator = _accept,
-           arity: int | None = -1, infinite_ok: tuple[int, ...] = ()
-           ) -> Callable[[Kernel], Kernel]:
-    """Register ``kernel(x, *params)`` under ``name``; ``check`` explains invalid parameters."""
+           arity: int | None = -1, infinite_ok: tuple[int, ...] = (),
+           scales: tuple[int, ...] = ()) -> Callable[[Kernel], Kernel]:
+    """Register ``kernel(x, *params)`` under ``name``; ``check`` explains invalid parameters.
+
+    Every finite parameter must lie within +-MAX_SCALE and those at the positions in
+    ``scales`` (a sigma or a width, squared or divided by) must also be at least MIN_SCALE
+    in magnitude, so no difference, square or quotient in a kernel overflows into NaN.
+    """
     names = tuple(p.strip() for p in params.split(",") if p.strip())
 
     def register(kernel: Kernel) -> Kernel:
-        FAMILIES[name] = Family(name, names, kernel, check, doc,
+        FAMILIES[name] = Family(name, names, kernel, _bounded(names, scales, check), doc,
                                 len(names) if arity == -1 else arity, infinite_ok)
         return kernel
 
     return register
+
+
+def _bounded(names: tuple[str, ...], scales: tuple[int, ...], check: Validator) -> Validator:
+    def bounded(p: Sequence[float]) -> str | None:
+        for i, v in enumerate(p):
+            what = names[i] if i < len(names) else "a point coordinate"
+            if math.isfinite(v) and abs(v) > MAX_SCALE:
+                return f"{what} must lie within +-{MAX_SCALE:g}, found {v:g}"
+        for i in scales:
+            if 0 < p[i] < MIN_SCALE:
+                return f"{names[i]} must be at least {MIN_SCALE:g}, found {p[i]:g}"
+        return check(p)
+
+    return bounded
 
 
 def _nan_mask(x: FloatArray) -> FloatArray:
@@ -122,7 +143,7 @@ def _points(p: Sequence[float]) -> str | None:
 
 
 @family("gaussian", "mean, sigma", "exp(-(x - mean)^2 / (2 sigma^2))",
-        check=_positive("", "sigma"))
+        check=_positive("", "sigma"), scales=(1,))
 def gaussian(x: FloatArray, mean: float, sigma: float) -> FloatArray:
     return _nan_mask(x) * np.exp(-np.square(x - mean) / (2.0 * sigma * sigma))
 
@@ -148,7 +169,7 @@ def trapezoid(x: FloatArray, a: float, b: float, c: float, d: float) -> FloatArr
 
 
 @family("bell", "center, width, slope", "1 / (1 + |(x - center) / width|^(2 slope))",
-        check=_positive("", "width", "slope"))
+        check=_positive("", "width", "slope"), scales=(1,))
 def bell(x: FloatArray, center: float, width: float, slope: float) -> FloatArray:
     return _nan_mask(x) / (1.0 + np.power(np.abs((x - center) / width), 2.0 * slope))
 
@@ -239,7 +260,7 @@ def rectangle(x: FloatArray, start: float, end: float) -> FloatArray:
 
 @family("gaussian_product", "mean_a, sigma_a, mean_b, sigma_b",
         "a Gaussian rising to mean_a, 1 between the means, a Gaussian falling after mean_b",
-        check=_positive("", "sigma_a", "", "sigma_b"))
+        check=_positive("", "sigma_a", "", "sigma_b"), scales=(1, 3))
 def gaussian_product(x: FloatArray, mean_a: float, sigma_a: float, mean_b: float,
                      sigma_b: float) -> FloatArray:
     left = np.where(x < mean_a, gaussian(x, mean_a, sigma_a), 1.0)
@@ -284,7 +305,7 @@ def pi_shape(x: FloatArray, bottom_left: float, top_left: float, top_right: floa
 
 
 @family("cosine", "center, width", "(1 + cos(2 pi (x - center) / width)) / 2 within "
-        "width / 2 of center, 0 elsewhere", check=_positive("", "width"))
+        "width / 2 of center, 0 elsewhere", check=_positive("", "width"), scales=(1,))
 def cosine(x: FloatArray, center: float, width: float) -> FloatArray:
     within = np.isfinite(x) & (x >= center - 0.5 * width) & (x <= center + 0.5 * width)
     bump = 0.5 * (1.0 + np.cos(2.0 / width * np.pi * (x - center)))
@@ -292,7 +313,7 @@ def cosine(x: FloatArray, center: float, width: float) -> FloatArray:
 
 
 @family("spike", "center, width", "exp(-|10 (x - center) / width|)",
-        check=_positive("", "width"))
+        check=_positive("", "width"), scales=(1,))
 def spike(x: FloatArray, center: float, width: float) -> FloatArray:
     return _nan_mask(x) * np.exp(-np.abs(10.0 / width * (x - center)))
 

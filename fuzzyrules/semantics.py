@@ -16,6 +16,7 @@ from . import model as m
 from . import tree as t
 from .errors import Diagnostic, RuleBaseError, Span
 from .expressions import BUILTINS, ExprError, did_you_mean, evaluate
+from .limits import MAX_SCALE
 from .membership import FAMILIES
 from .operators import CONJUNCTIONS, DISJUNCTIONS
 from .rule_semantics import Failed, RuleStatements
@@ -159,6 +160,9 @@ class _Builder:
         low, high = self.value(u.low), self.value(u.high)
         if not (math.isfinite(low) and math.isfinite(high)):
             raise self.error(u.span, "FR203", "universe bounds must be finite numbers")
+        if max(abs(low), abs(high)) > MAX_SCALE:
+            raise self.error(u.span, "FR203", f"universe [{_g(low)}, {_g(high)}]: bounds must "
+                             f"lie within +-{MAX_SCALE:g}")
         if low == high:
             raise self.error(u.span, "FR203", f"empty universe [{_g(low)}, {_g(high)}]: "
                              "its bounds must differ")

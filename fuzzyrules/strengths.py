@@ -105,7 +105,7 @@ class GaussianProductLayer:
                 weights[2 * n, r] += q0
                 bound = max(abs(variable.universe.low), abs(variable.universe.high))
                 error += abs(q2) * bound * bound + abs(q1) * bound + abs(q0)
-            if error * np.finfo(float).eps > _MAX_LOG_ERROR:
+            if not error * np.finfo(float).eps <= _MAX_LOG_ERROR:  # too large, inf or NaN
                 return None
         return cls(weights)
 

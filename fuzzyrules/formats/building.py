@@ -14,6 +14,7 @@ from ..errors import Span
 from ..expressions import ExprError, linear_form
 from ..fmt import format_expr
 from ..formulas import check_formula
+from ..limits import MAX_SCALE
 from ..membership import FAMILIES
 from .reading import Reader, Token
 
@@ -29,6 +30,9 @@ def universe(reader: Reader, low: float, high: float, where: Token | Span) -> m.
     if not (math.isfinite(low) and math.isfinite(high)):
         raise reader.fail(where, "FR203", f"range [{_g(low)}, {_g(high)}]: a universe needs "
                           "finite bounds")
+    if max(abs(low), abs(high)) > MAX_SCALE:
+        raise reader.fail(where, "FR203", f"range [{_g(low)}, {_g(high)}]: bounds must lie "
+                          f"within +-{MAX_SCALE:g}")
     if low >= high:
         raise reader.fail(where, "FR203", f"range [{_g(low)}, {_g(high)}]: the lower bound "
                           "must be below the upper one")
