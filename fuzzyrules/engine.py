@@ -198,7 +198,7 @@ class Engine:
     def _plain_matrix(self, values: list[Any]) -> tuple[FloatArray, tuple[int, ...]] | None:
         """The common case quickly: plain inputs, all real arrays of one shape; else None."""
         arrays = [np.asarray(v) for v in values]
-        shape = arrays[0].shape
+        shape = arrays[0].shape if arrays else ()  # no inputs: one point, a scalar result
         if any(a.shape != shape or a.dtype.kind not in "iuf" for a in arrays):
             return None
         n = math.prod(shape)
