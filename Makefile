@@ -5,7 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test test-all bench lint fmt clean
+.PHONY: demo test test-all bench fuzz lint fmt clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -25,6 +25,13 @@ test-all: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python bench/engine.py
+
+# Mutated rule files of all four formats through the whole pipeline, one process per core;
+# each distinct failure's input lands in out/fuzz. `make fuzz FUZZ_SECONDS=300` for a short run.
+FUZZ_SECONDS ?= 1800
+FUZZ_JOBS ?= 2
+fuzz: $(STAMP)
+	$(BIN)/python -m tests.fuzzyrules.fuzz_harness --seconds $(FUZZ_SECONDS) --jobs $(FUZZ_JOBS) --out out/fuzz
 
 lint: $(STAMP)
 	$(BIN)/ruff check fuzzyrules robot tests bench

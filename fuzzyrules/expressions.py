@@ -107,6 +107,9 @@ def linear_form(expr: m.Expr, constants: Mapping[str, float], variables: Collect
     """``expr`` as ``constant + sum(c_i * variable_i)``, or an `ExprError` saying why not."""
     form = _Linearizer(constants, variables, arrays or {}).visit(expr)
     for value in form.values():
+        if math.isinf(value):  # would make 0 * inf = NaN where the rule does not fire
+            raise ExprError("FR204", f"a consequent needs finite values, found {_short(value)}",
+                            expr.span)
         _finite(value, expr.span)
     constant = form.pop("", 0.0)
     ordered = tuple((name, form[name]) for name in variables if form.get(name, 0.0) != 0.0)

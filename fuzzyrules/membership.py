@@ -54,28 +54,31 @@ def _accept(params: Sequence[float]) -> str | None:
 
 def family(name: str, params: str, doc: str, *, check: Validator = _accept,
            arity: int | None = -1, infinite_ok: tuple[int, ...] = (),
-           scales: tuple[int, ...] = ()) -> Callable[[Kernel], Kernel]:
+           scales: tuple[int, ...] = (), compares: bool = False) -> Callable[[Kernel], Kernel]:
     """Register ``kernel(x, *params)`` under ``name``; ``check`` explains invalid parameters.
 
-    Every finite parameter must lie within +-MAX_SCALE and those at the positions in
-    ``scales`` (a sigma or a width, squared or divided by) must also be at least MIN_SCALE
-    in magnitude, so no difference, square or quotient in a kernel overflows into NaN.
+    Unless the kernel only ``compares`` x with its parameters, every finite parameter must
+    lie within +-MAX_SCALE; those at the positions in ``scales`` (a sigma or a width, squared
+    or divided by) must also be at least MIN_SCALE, so no difference, square or quotient in a
+    kernel overflows into NaN.
     """
     names = tuple(p.strip() for p in params.split(",") if p.strip())
 
     def register(kernel: Kernel) -> Kernel:
-        FAMILIES[name] = Family(name, names, kernel, _bounded(names, scales, check), doc,
+        validate = _bounded(names, scales, check, limit=math.inf if compares else MAX_SCALE)
+        FAMILIES[name] = Family(name, names, kernel, validate, doc,
                                 len(names) if arity == -1 else arity, infinite_ok)
         return kernel
 
     return register
 
 
-def _bounded(names: tuple[str, ...], scales: tuple[int, ...], check: Validator) -> Validator:
+def _bounded(names: tuple[str, ...], scales: tuple[int, ...], check: Validator, *,
+             limit: float) -> Validator:
     def bounded(p: Sequence[float]) -> str | None:
         for i, v in enumerate(p):
             what = names[i] if i < len(names) else "a point coordinate"
-            if math.isfinite(v) and abs(v) > MAX_SCALE:
+            if math.isfinite(v) and abs(v) > limit:
                 return f"{what} must lie within +-{MAX_SCALE:g}, found {v:g}"
         for i in scales:
             if 0 < p[i] < MIN_SCALE:
@@ -193,7 +196,7 @@ def power(x: FloatArray, n: float) -> FloatArray:
     return _nan_mask(x) * np.power(np.clip(x, 0.0, 1.0), n)
 
 
-@family("singleton", "value", "1 at value, 0 elsewhere")
+@family("singleton", "value", "1 at value, 0 elsewhere", compares=True)
 def singleton(x: FloatArray, value: float) -> FloatArray:
     return _nan_mask(x) * (x == value)
 
@@ -253,7 +256,7 @@ def _z_curve(x: FloatArray, start: float, end: float) -> FloatArray:
 
 
 @family("rectangle", "start, end", "1 on [start, end], 0 elsewhere",
-        check=_ordered("start", "end"), infinite_ok=(0, 1))
+        check=_ordered("start", "end"), infinite_ok=(0, 1), compares=True)
 def rectangle(x: FloatArray, start: float, end: float) -> FloatArray:
     return _nan_mask(x) * ((start <= x) & (x <= end))
 
@@ -329,14 +332,15 @@ def concave(x: FloatArray, inflection: float, end: float) -> FloatArray:
 
 
 @family("binary", "start, direction", "1 from start on towards direction (e.g. inf), "
-        "0 on the other side", check=_differ("start", "direction"), infinite_ok=(1,))
+        "0 on the other side", check=_differ("start", "direction"), infinite_ok=(1,),
+        compares=True)
 def binary(x: FloatArray, start: float, direction: float) -> FloatArray:
     on = ((direction > start) & (x >= start)) | ((direction < start) & (x <= start))
     return _nan_mask(x) * np.where(on, 1.0, 0.0)
 
 
 @family("constant", "value", "value everywhere: a degree that does not depend on x",
-        check=_unit)
+        check=_unit, compares=True)
 def constant(x: FloatArray, value: float) -> FloatArray:
     return _nan_mask(x) * value
 

@@ -156,11 +156,12 @@ class _Builder:
         value = self.value(s.expr)
         self.constants[s.name.name] = m.Constant(s.name.name, s.expr, value, s.span)
 
-    def universe(self, u: t.UniverseDecl) -> m.Universe:
+    def universe(self, u: t.UniverseDecl, *, bounded: bool = True) -> m.Universe:
+        """An input's (``bounded``) lies within +-MAX_SCALE, as membership parameters do."""
         low, high = self.value(u.low), self.value(u.high)
         if not (math.isfinite(low) and math.isfinite(high)):
             raise self.error(u.span, "FR203", "universe bounds must be finite numbers")
-        if max(abs(low), abs(high)) > MAX_SCALE:
+        if bounded and max(abs(low), abs(high)) > MAX_SCALE:
             raise self.error(u.span, "FR203", f"universe [{_g(low)}, {_g(high)}]: bounds must "
                              f"lie within +-{MAX_SCALE:g}")
         if low == high:
@@ -309,7 +310,7 @@ class _Builder:
         opts = self.options(s.options, {"default": True, "terms": True, "clip": False,
                                         "aggregate": True, "hold": False}, "an output")
         aggregate = self.word(opts["aggregate"], DISJUNCTIONS) if "aggregate" in opts else None
-        universe = self.universe(s.universe) if s.universe is not None else None
+        universe = self.universe(s.universe, bounded=False) if s.universe is not None else None
         default = self.value(opts["default"].value, allow_nan=True) if "default" in opts \
             and opts["default"].value is not None else None
         clip = "clip" in opts

@@ -25,12 +25,14 @@ def _g(x: float) -> str:
     return f"{x:g}"
 
 
-def universe(reader: Reader, low: float, high: float, where: Token | Span) -> m.Universe:
-    """A universe ``[low, high]``, or FR203 saying why those bounds cannot be one."""
+def universe(reader: Reader, low: float, high: float, where: Token | Span, *,
+             bounded: bool = True) -> m.Universe:
+    """A universe ``[low, high]``, or FR203 saying why those bounds cannot be one; an input's
+    (``bounded``) lies within +-MAX_SCALE, as membership parameters do."""
     if not (math.isfinite(low) and math.isfinite(high)):
         raise reader.fail(where, "FR203", f"range [{_g(low)}, {_g(high)}]: a universe needs "
                           "finite bounds")
-    if max(abs(low), abs(high)) > MAX_SCALE:
+    if bounded and max(abs(low), abs(high)) > MAX_SCALE:
         raise reader.fail(where, "FR203", f"range [{_g(low)}, {_g(high)}]: bounds must lie "
                           f"within +-{MAX_SCALE:g}")
     if low >= high:

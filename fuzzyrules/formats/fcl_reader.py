@@ -287,7 +287,7 @@ class _Import:
         locks = {t.lower() for k, t in s.items() if k.startswith("lock")}
         if locks - {"range", "previous", "none"}:
             raise self.reader.fail(s["lock"], "FR108", "expected LOCK : PREVIOUS, RANGE")
-        universe = building.universe(self.reader, v.low, v.high, s["range"]) \
+        universe = building.universe(self.reader, v.low, v.high, s["range"], bounded=False) \
             if "range" in s else None
         if "range" in locks and universe is None:
             raise self.reader.fail(s["lock"], "FR203", "LOCK : RANGE needs a RANGE")

@@ -122,6 +122,10 @@ class _Writer:
                     and o.default != 0.5 * (low + high):
                 radius = max(abs(low - o.default), abs(high - o.default), 1.0)
                 low, high = o.default - radius, o.default + radius
+                if not (math.isfinite(low) and math.isfinite(high)):
+                    raise ExportError(f"output '{o.name}': .fis writes a default as the middle "
+                                      f"of the output's range, and no finite range has "
+                                      f"{o.default:g} in its middle")
             mfs = self.mfs[o.name]
             yield from ("", f"[Output{k}]", f"Name='{self.names[o.name]}'",
                         f"Range=[{_n(low)} {_n(high)}]", f"NumMFs={len(mfs)}")

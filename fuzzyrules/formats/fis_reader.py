@@ -136,11 +136,12 @@ class _Import:
             methods[key] = value
         return methods
 
-    def variable(self, s: _Section) -> tuple[str, m.Universe, list[tuple[Token, str, str,
-                                                                         list[float]]]]:
+    def variable(self, s: _Section, *, bounded: bool = True
+                 ) -> tuple[str, m.Universe, list[tuple[Token, str, str, list[float]]]]:
         name = self.names.add(_string(self.reader, s.get(self.reader, "Name")))
         low, high = (_numbers(self.reader, s.get(self.reader, "Range")) + [math.nan] * 2)[:2]
-        universe = building.universe(self.reader, low, high, s.get(self.reader, "Range"))
+        universe = building.universe(self.reader, low, high, s.get(self.reader, "Range"),
+                                     bounded=bounded)
         mfs = []
         for k in range(1, _count(self.reader, s, "NumMFs") + 1):
             token = s.get(self.reader, f"MF{k}")
@@ -171,7 +172,7 @@ class _Import:
 
     def output(self, s: _Section, defuzzifier: Literal["weighted_average", "weighted_sum"],
                n_inputs: int) -> None:
-        name, universe, mfs = self.variable(s)
+        name, universe, mfs = self.variable(s, bounded=False)
         singletons, consequents, names = [], [], Names()
         inputs = [v.name for v in self.inputs]
         for token, label, kind, params in mfs:

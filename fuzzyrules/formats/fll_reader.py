@@ -122,9 +122,9 @@ class _Import:
         enabled = out.enabled = self.boolean(s, "enabled", True)
         low, high, where = self.range(s) if s.get("range") else (math.nan, math.nan, s.head)
         clip = self.boolean(s, "lock-range", False)
-        universe = building.universe(self.reader, low, high, where) if clip else \
-            (m.Universe(low, high) if math.isfinite(low) and math.isfinite(high) and low < high
-             else None)
+        universe = (building.universe(self.reader, low, high, where, bounded=False) if clip
+                    else m.Universe(low, high) if math.isfinite(low) and math.isfinite(high)
+                    and low < high else None)
         entry = s.get("default")
         default = self.reader.number(entry.value) if entry is not None else math.nan
         hold = self.boolean(s, "lock-previous", self.boolean(s, "lock-valid", False))

@@ -192,3 +192,26 @@ def test_every_foreign_sample_reads_back() -> None:
     assert {name[name.rindex("."):] for name in FOREIGN} == {".fll", ".fcl", ".fis"}
     for name, text in FOREIGN.items():
         assert reads(text, name).rules, name
+
+
+# --- the whole pipeline ----------------------------------------------------------------------
+
+def test_the_pipeline_survives_a_fixed_fuzzing_budget() -> None:
+    """load -> compile -> evaluate -> explain -> fmt -> export on 400 mutated inputs of all
+    four formats (`make fuzz` runs the same harness for half an hour)."""
+    from tests.fuzzyrules.fuzz_harness import fuzz
+
+    result = fuzz(400, seed=0)
+    assert result.tried == 400
+    assert not result.failures, "\n".join(f"{f.stage} at {f.where}: {f.error}\n{f.text!r}"
+                                          for f in result.failures[:3])
+
+
+def test_the_fuzzer_is_deterministic_for_a_seed() -> None:
+    import random
+
+    from tests.fuzzyrules.fuzz_harness import mutate
+
+    text = SHIPPED["reward.rules"]
+    runs = [[mutate(random.Random(7), text) for _ in range(3)] for _ in range(2)]
+    assert runs[0] == runs[1] and len(set(runs[0])) == 1
