@@ -14,8 +14,17 @@ import re
 
 from .errors import Diagnostic, RuleBaseError
 
-__all__ = ["MAX_DEPTH", "MAX_NESTING", "MAX_NUMBER_CHARS", "MAX_SOURCE_CHARS", "MIN_SCALE",
-           "MAX_SCALE", "line_breaks", "number_problem", "prescan"]
+__all__ = [
+    "MAX_DEPTH",
+    "MAX_NESTING",
+    "MAX_NUMBER_CHARS",
+    "MAX_SCALE",
+    "MAX_SOURCE_CHARS",
+    "MIN_SCALE",
+    "line_breaks",
+    "number_problem",
+    "prescan",
+]
 
 MAX_SOURCE_CHARS = 2_000_000
 MAX_NESTING = 64  # parentheses

@@ -138,7 +138,11 @@ class _Import:
 
     def variable(self, s: _Section, *, bounded: bool = True
                  ) -> tuple[str, m.Universe, list[tuple[Token, str, str, list[float]]]]:
-        name = self.names.add(_string(self.reader, s.get(self.reader, "Name")))
+        token = s.get(self.reader, "Name")
+        foreign = _string(self.reader, token)
+        if self.names.get(foreign) is not None:  # one name would mean two variables
+            raise self.reader.fail(token, "FR110", f"duplicate variable name '{foreign}'")
+        name = self.names.add(foreign)
         low, high = (_numbers(self.reader, s.get(self.reader, "Range")) + [math.nan] * 2)[:2]
         universe = building.universe(self.reader, low, high, s.get(self.reader, "Range"),
                                      bounded=bounded)

@@ -62,7 +62,8 @@ class Failure:
 
     @property
     def key(self) -> tuple[str, str, str]:
-        return (self.stage, self.error.split(":", 1)[0], self.where)
+        """Failures with one key are one bug: same stage, place and message but for numbers."""
+        return (self.stage, self.where, re.sub(r"\d+", "N", self.error)[:100])
 
 
 @dataclass

@@ -204,3 +204,12 @@ def test_a_fis_default_with_no_finite_range_around_it_is_refused_on_export() -> 
                           "output y : weighted_average, default 1e308\nif x is t then y = 1\n")
     with pytest.raises(fuzzyrules.formats.ExportError):
         dumps(rb, ".fis")
+
+
+def test_a_fis_name_shared_by_an_input_and_an_output_is_refused() -> None:
+    # Both would become the one variable 'y' (the FLL export then crashed on it).
+    text = dumps(fuzzyrules.loads("input x on [0, 1]:\n    t = ramp(0, 1)\n"
+                                  "output y : weighted_average, default 0\n"
+                                  "if x is t then y = 1\n"), ".fis")
+    error = _refused(text.replace("Name='x'", "Name='y'"), "f.fis")
+    assert error.code == "FR110" and "'y'" in error.message
