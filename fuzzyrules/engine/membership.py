@@ -14,6 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from ..limits import MAX_SCALE, MIN_SCALE
+
 __all__ = ["FAMILIES", "Family", "FloatArray", "family"]
 
 FloatArray = npt.NDArray[np.float64]
@@ -48,17 +50,39 @@ def _accept(params: Sequence[float]) -> str | None:
 
 
 def family(name: str, params: str, doc: str, *, check: Validator = _accept,
-           arity: int | None = -1, infinite_ok: tuple[int, ...] = ()
-           ) -> Callable[[Kernel], Family]:
+           arity: int | None = -1, infinite_ok: tuple[int, ...] = (),
+           scales: tuple[int, ...] = (), compares: bool = False) -> Callable[[Kernel], Family]:
     """Make ``kernel(x, *params)`` the `Family` called ``name``; ``check`` explains invalid
-    parameters. `FAMILIES` at the end of this module lists every family."""
+    parameters. `FAMILIES` at the end of this module lists every family.
+
+    Unless the kernel only ``compares`` x with its parameters, every finite parameter must
+    lie within +-MAX_SCALE; those at the positions in ``scales`` (a sigma or a width, squared
+    or divided by) must also be at least MIN_SCALE, so no difference, square or quotient in a
+    kernel overflows into NaN.
+    """
     names = tuple(p.strip() for p in params.split(",") if p.strip())
 
     def make(kernel: Kernel) -> Family:
-        return Family(name, names, kernel, check, doc, len(names) if arity == -1 else arity,
+        validate = _bounded(names, scales, check, limit=math.inf if compares else MAX_SCALE)
+        return Family(name, names, kernel, validate, doc, len(names) if arity == -1 else arity,
                       infinite_ok)
 
     return make
+
+
+def _bounded(names: tuple[str, ...], scales: tuple[int, ...], check: Validator, *,
+             limit: float) -> Validator:
+    def bounded(p: Sequence[float]) -> str | None:
+        for i, v in enumerate(p):
+            what = names[i] if i < len(names) else "a point coordinate"
+            if math.isfinite(v) and abs(v) > limit:
+                return f"{what} must lie within +-{MAX_SCALE:g}, found {v:g}"
+        for i in scales:
+            if 0 < p[i] < MIN_SCALE:
+                return f"{names[i]} must be at least {MIN_SCALE:g}, found {p[i]:g}"
+        return check(p)
+
+    return bounded
 
 
 def _nan_mask(x: FloatArray) -> FloatArray:
@@ -119,7 +143,7 @@ def _points(p: Sequence[float]) -> str | None:
 
 
 @family("gaussian", "mean, sigma", "exp(-(x - mean)^2 / (2 sigma^2))",
-        check=_positive("", "sigma"))
+        check=_positive("", "sigma"), scales=(1,))
 def gaussian(x: FloatArray, mean: float, sigma: float) -> FloatArray:
     return _nan_mask(x) * np.exp(-np.square(x - mean) / (2.0 * sigma * sigma))
 
@@ -145,7 +169,7 @@ def trapezoid(x: FloatArray, a: float, b: float, c: float, d: float) -> FloatArr
 
 
 @family("bell", "center, width, slope", "1 / (1 + |(x - center) / width|^(2 slope))",
-        check=_positive("", "width", "slope"))
+        check=_positive("", "width", "slope"), scales=(1,))
 def bell(x: FloatArray, center: float, width: float, slope: float) -> FloatArray:
     return _nan_mask(x) / (1.0 + np.power(np.abs((x - center) / width), 2.0 * slope))
 
@@ -169,7 +193,7 @@ def power(x: FloatArray, n: float) -> FloatArray:
     return _nan_mask(x) * np.power(np.clip(x, 0.0, 1.0), n)
 
 
-@family("singleton", "value", "1 at value, 0 elsewhere")
+@family("singleton", "value", "1 at value, 0 elsewhere", compares=True)
 def singleton(x: FloatArray, value: float) -> FloatArray:
     return _nan_mask(x) * (x == value)
 
@@ -229,14 +253,14 @@ def _z_curve(x: FloatArray, start: float, end: float) -> FloatArray:
 
 
 @family("rectangle", "start, end", "1 on [start, end], 0 elsewhere",
-        check=_ordered("start", "end"), infinite_ok=(0, 1))
+        check=_ordered("start", "end"), infinite_ok=(0, 1), compares=True)
 def rectangle(x: FloatArray, start: float, end: float) -> FloatArray:
     return _nan_mask(x) * ((start <= x) & (x <= end))
 
 
 @family("gaussian_product", "mean_a, sigma_a, mean_b, sigma_b",
         "a Gaussian rising to mean_a, 1 between the means, a Gaussian falling after mean_b",
-        check=_positive("", "sigma_a", "", "sigma_b"))
+        check=_positive("", "sigma_a", "", "sigma_b"), scales=(1, 3))
 def gaussian_product(x: FloatArray, mean_a: float, sigma_a: float, mean_b: float,
                      sigma_b: float) -> FloatArray:
     left = np.where(x < mean_a, gaussian.kernel(x, mean_a, sigma_a), 1.0)
@@ -281,7 +305,7 @@ def pi_shape(x: FloatArray, bottom_left: float, top_left: float, top_right: floa
 
 
 @family("cosine", "center, width", "(1 + cos(2 pi (x - center) / width)) / 2 within "
-        "width / 2 of center, 0 elsewhere", check=_positive("", "width"))
+        "width / 2 of center, 0 elsewhere", check=_positive("", "width"), scales=(1,))
 def cosine(x: FloatArray, center: float, width: float) -> FloatArray:
     within = np.isfinite(x) & (x >= center - 0.5 * width) & (x <= center + 0.5 * width)
     bump = 0.5 * (1.0 + np.cos(2.0 / width * np.pi * (x - center)))
@@ -289,7 +313,7 @@ def cosine(x: FloatArray, center: float, width: float) -> FloatArray:
 
 
 @family("spike", "center, width", "exp(-|10 (x - center) / width|)",
-        check=_positive("", "width"))
+        check=_positive("", "width"), scales=(1,))
 def spike(x: FloatArray, center: float, width: float) -> FloatArray:
     return _nan_mask(x) * np.exp(-np.abs(10.0 / width * (x - center)))
 
@@ -305,14 +329,15 @@ def concave(x: FloatArray, inflection: float, end: float) -> FloatArray:
 
 
 @family("binary", "start, direction", "1 from start on towards direction (e.g. inf), "
-        "0 on the other side", check=_differ("start", "direction"), infinite_ok=(1,))
+        "0 on the other side", check=_differ("start", "direction"), infinite_ok=(1,),
+        compares=True)
 def binary(x: FloatArray, start: float, direction: float) -> FloatArray:
     on = ((direction > start) & (x >= start)) | ((direction < start) & (x <= start))
     return _nan_mask(x) * np.where(on, 1.0, 0.0)
 
 
 @family("constant", "value", "value everywhere: a degree that does not depend on x",
-        check=_unit)
+        check=_unit, compares=True)
 def constant(x: FloatArray, value: float) -> FloatArray:
     return _nan_mask(x) * value
 

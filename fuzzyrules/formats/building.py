@@ -15,6 +15,7 @@ from ..engine.membership import FAMILIES
 from ..errors import Span
 from ..language.arithmetic import ExprError, linear_form
 from ..language.printer import format_expr
+from ..limits import MAX_SCALE
 from .reading import Reader, Token
 
 __all__ = ["assignment", "linear", "output_term_set", "term", "universe"]
@@ -24,11 +25,16 @@ def _g(x: float) -> str:
     return f"{x:g}"
 
 
-def universe(reader: Reader, low: float, high: float, where: Token | Span) -> m.Universe:
-    """A universe ``[low, high]``, or FR203 saying why those bounds cannot be one."""
+def universe(reader: Reader, low: float, high: float, where: Token | Span, *,
+             bounded: bool = True) -> m.Universe:
+    """A universe ``[low, high]``, or FR203 saying why those bounds cannot be one; an input's
+    (``bounded``) lies within +-MAX_SCALE, as membership parameters do."""
     if not (math.isfinite(low) and math.isfinite(high)):
         raise reader.fail(where, "FR203", f"range [{_g(low)}, {_g(high)}]: a universe needs "
                           "finite bounds")
+    if bounded and max(abs(low), abs(high)) > MAX_SCALE:
+        raise reader.fail(where, "FR203", f"range [{_g(low)}, {_g(high)}]: bounds must lie "
+                          f"within +-{MAX_SCALE:g}")
     if low >= high:
         raise reader.fail(where, "FR203", f"range [{_g(low)}, {_g(high)}]: the lower bound "
                           "must be below the upper one")

@@ -137,11 +137,16 @@ class _Import:
             methods[key] = value
         return methods
 
-    def variable(self, s: _Section) -> tuple[str, m.Universe, list[tuple[Token, str, str,
-                                                                         list[float]]]]:
-        name = self.names.add(_string(self.reader, s.get(self.reader, "Name")))
+    def variable(self, s: _Section, *, bounded: bool = True
+                 ) -> tuple[str, m.Universe, list[tuple[Token, str, str, list[float]]]]:
+        token = s.get(self.reader, "Name")
+        foreign = _string(self.reader, token)
+        if self.names.get(foreign) is not None:  # one name would mean two variables
+            raise self.reader.fail(token, "FR110", f"duplicate variable name '{foreign}'")
+        name = self.names.add(foreign)
         low, high = (_numbers(self.reader, s.get(self.reader, "Range")) + [math.nan] * 2)[:2]
-        universe = building.universe(self.reader, low, high, s.get(self.reader, "Range"))
+        universe = building.universe(self.reader, low, high, s.get(self.reader, "Range"),
+                                     bounded=bounded)
         mfs = []
         for k in range(1, _count(self.reader, s, "NumMFs") + 1):
             token = s.get(self.reader, f"MF{k}")
@@ -172,7 +177,7 @@ class _Import:
 
     def output(self, s: _Section, defuzzifier: Literal["weighted_average", "weighted_sum"],
                n_inputs: int) -> None:
-        name, universe, mfs = self.variable(s)
+        name, universe, mfs = self.variable(s, bounded=False)
         singletons, consequents, names = [], [], Names()
         inputs = [v.name for v in self.inputs]
         for token, label, kind, params in mfs:
