@@ -7,8 +7,8 @@ import stat
 
 from . import formats
 from .errors import Diagnostic, RuleBaseError
-from .language import parse as syntax
 from .language.text import loads
+from .limits import MAX_SOURCE_CHARS
 from .rule_base import RuleBase
 
 __all__ = ["TooLarge", "dump", "load", "loads", "read_bounded", "read_text"]
@@ -31,7 +31,7 @@ def dump(rule_base: RuleBase, path: str | os.PathLike[str]) -> None:
 def read_text(path: str) -> str:
     """A rule file's text, or a `RuleBaseError` (FR000) saying why it cannot be read."""
     try:
-        data = read_bounded(path, syntax.MAX_SOURCE_CHARS)
+        data = read_bounded(path, MAX_SOURCE_CHARS)
     except FileNotFoundError:
         raise _unreadable(path, "no such file") from None
     except IsADirectoryError:

@@ -15,8 +15,8 @@ from typing import Any
 
 from ..errors import FuzzyRulesError, RuleBaseError, Span
 from ..model import Expr
-from . import parse as syntax
 from . import tree as t
+from .parse import parse
 from .printer import format_antecedent, format_expr
 
 __all__ = ["INDENT", "format_text"]
@@ -37,7 +37,7 @@ class _Piece:
 
 def format_text(text: str, path: str = "<string>") -> str:
     """``text`` in canonical form, its comments kept; `RuleBaseError` if it does not parse."""
-    doc = syntax.parse(text, path)
+    doc = parse(text, path)
     lines = doc.source.split("\n")  # the parser's lines (a lone CR is already a LF)
     pieces = [p for s in doc.statements for p in _pieces(s, lines)]
     formatted = _layout(pieces, doc.comments, lines)
@@ -200,7 +200,7 @@ def _weight(weight: Expr | None) -> str:
 def _verify(doc: t.Document, formatted: str, path: str) -> None:
     """Refuse to return text that says something else, or lost a comment (a formatter bug)."""
     try:
-        again = syntax.parse(formatted, path)
+        again = parse(formatted, path)
     except RuleBaseError:
         again = None
     if again is None or _skeleton(again.statements) != _skeleton(doc.statements) \

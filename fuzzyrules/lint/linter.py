@@ -16,9 +16,9 @@ from dataclasses import dataclass
 from .. import formats
 from .. import model as m
 from ..errors import Diagnostic, RuleBaseError, Severity
-from ..language import parse as syntax
-from ..language import resolve as semantics
 from ..language import tree as t
+from ..language.parse import parse
+from ..language.resolve import build
 from ..loading import read_text
 from ..rule_base import RuleBase
 from .check import LintContext, LintOptions
@@ -48,8 +48,8 @@ def lint_text(text: str, path: str = "<string>", options: LintOptions | None = N
     foreign = formats.format_for(path)
     try:
         if foreign is None or foreign.extension == ".rules":
-            doc = syntax.parse(text, path)
-            rb = semantics.build(doc)
+            doc = parse(text, path)
+            rb = build(doc)
         else:
             rb = foreign.loads(text, path=path)
             doc = _declarations(rb, text, path)

@@ -20,8 +20,8 @@ from hypothesis import strategies as st
 import fuzzyrules
 from fuzzyrules.analysis.coverage import DEFAULT_THRESHOLD, sample_domain, strongest_by_output
 from fuzzyrules.analysis.expectations import check_expectations, expected_coverage
-from fuzzyrules.language import parse as syntax
 from fuzzyrules.language.formatter import format_text
+from fuzzyrules.language.parse import parse
 from fuzzyrules.language.printer import dumps
 from fuzzyrules.language.tree import Comment
 from tests.conftest import RULEBASES
@@ -46,7 +46,7 @@ class Shipped:
 def _shipped(name: str) -> Shipped:
     text = (RULEBASES / f"{name}.rules").read_text("utf-8")
     rb = fuzzyrules.loads(text, path=f"{name}.rules")
-    comments = {c.line: c for c in syntax.parse(text).comments}
+    comments = {c.line: c for c in parse(text).comments}
     exempt = {}
     for output in rb.outputs:
         line = output.span.line
@@ -276,7 +276,7 @@ def test_fmt_is_idempotent_keeps_the_meaning_and_every_comment(text: str) -> Non
     formatted = format_text(text)
     assert format_text(formatted) == formatted
     assert fuzzyrules.loads(formatted) == fuzzyrules.loads(text)
-    before, after = syntax.parse(text).comments, syntax.parse(formatted).comments
+    before, after = parse(text).comments, parse(formatted).comments
     assert [(c.text, c.own_line) for c in after] == [(c.text, c.own_line) for c in before]
     lines = formatted.split("\n")
     assert lines[-1] == "" and "" not in (lines[0], lines[-2]) and "\n\n\n" not in formatted
