@@ -28,7 +28,7 @@ from .sim.generate import generate_scenarios
 from .sim.runner import METRICS, EpisodeOptions, EpisodeResult, run_episode
 from .sim.scenario import Scenario, load_scenario
 
-__all__ = ["bench", "results_table", "worker_count"]
+__all__ = ["EpisodeTimeout", "bench", "results_table", "worker_count"]
 
 
 @dataclass(frozen=True)
@@ -47,22 +47,28 @@ def _work(job: _Job) -> dict[str, Any]:
     try:
         with _time_limit(job.timeout):
             return _episode(job)
-    except Exception as exc:  # every failure, whatever it is, is reported in its row
+    except (Exception, EpisodeTimeout) as exc:  # every failure is reported in its row
         message = (str(exc).strip().splitlines() or [""])[0]
         return {**dict.fromkeys(METRICS, ""), "scenario": job.scenario.name,
                 "planner": job.planner, "reached": False, "stop_reason": "error", "spl": 0.0,
                 "error": f"{type(exc).__name__}: {message}".rstrip(": ")}
 
 
+class EpisodeTimeout(BaseException):
+    """An episode over its --episode-timeout. Not an OSError, as TimeoutError is: the alarm
+    may ring inside a file read whose ``except OSError`` would take it for a bad file; and
+    not an Exception, so no handler of the episode's own swallows it."""
+
+
 @contextlib.contextmanager
 def _time_limit(seconds: float | None) -> Iterator[None]:
-    """Raise TimeoutError in this (the worker's main) thread after ``seconds``."""
+    """Raise `EpisodeTimeout` in this (the worker's main) thread after ``seconds``."""
     if seconds is None:
         yield
         return
 
     def expire(signum: int, frame: object) -> None:
-        raise TimeoutError(f"the episode took more than {seconds:g} s (--episode-timeout)")
+        raise EpisodeTimeout(f"the episode took more than {seconds:g} s (--episode-timeout)")
 
     previous = signal.signal(signal.SIGALRM, expire)
     signal.setitimer(signal.ITIMER_REAL, seconds)

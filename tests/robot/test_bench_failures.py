@@ -51,4 +51,4 @@ def test_an_episode_over_its_time_limit_becomes_a_failed_row(tmp_path: Path) -> 
     assert result.returncode == 1 and "Traceback" not in result.stderr
     [row] = list(csv.DictReader((out / "results.csv").open()))
     assert (row["stop_reason"], row["error"]) == (
-        "error", "TimeoutError: the episode took more than 0.01 s (--episode-timeout)")
+        "error", "EpisodeTimeout: the episode took more than 0.01 s (--episode-timeout)")
