@@ -19,12 +19,12 @@ from pathlib import Path
 
 import numpy as np
 
-from robot.grid import ViewGrid
+from robot.core.grid import ViewGrid
+from robot.core.scenario import load_scenario
 from robot.planners import Observation, Planner, make_planner
 from robot.planners.fuzzy_mdp import FuzzyMDP, normalise
 from robot.sim.camera import CameraSpec
 from robot.sim.runner import run_episode
-from robot.sim.scenario import load_scenario
 from robot.sim.walk import relative
 from robot.sim.world import World
 from robot.vision import VisionPipeline, load_vision_config, rgb_to_yuyv

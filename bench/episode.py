@@ -10,9 +10,9 @@ from __future__ import annotations
 import argparse
 import platform
 
+from robot.core.scenario import parse_scenario
 from robot.planners import PLANNERS
 from robot.sim.runner import EpisodeOptions, run_episode
-from robot.sim.scenario import parse_scenario
 
 HALL = {
     "name": "hall-300-decisions",

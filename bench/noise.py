@@ -23,12 +23,12 @@ from typing import Any
 
 import numpy as np
 
-from robot.maps import oracle_path
+from robot.core.maps import oracle_path
+from robot.core.scenario import Pose
 from robot.planners import PLANNERS
 from robot.sim.camera import CameraSpec, add_image_noise, add_salt_and_pepper, dim
 from robot.sim.generate import generate_scenario
 from robot.sim.runner import EpisodeOptions, run_episode
-from robot.sim.scenario import Pose
 from robot.sim.world import World
 from robot.vision import VisionPipeline, rgb_to_yuyv
 

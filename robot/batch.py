@@ -24,9 +24,9 @@ from pathlib import Path
 from typing import Any
 
 from .commands import CommandError, UsageError, options, reachable
+from .core.scenario import Scenario, load_scenario
 from .sim.generate import generate_scenarios
 from .sim.runner import METRICS, EpisodeOptions, EpisodeResult, run_episode
-from .sim.scenario import Scenario, load_scenario
 
 __all__ = ["bench", "results_table", "worker_count"]
 

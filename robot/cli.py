@@ -14,12 +14,12 @@ from collections.abc import Callable, Sequence
 
 import fuzzyrules
 
-from .maps import UnreachableError
+from .core.maps import UnreachableError
+from .core.scenario import ScenarioError
 from .planners import PLANNERS
 from .rulebases import NAMES as RULEBASE_NAMES
 from .sim.camera import RESOLUTIONS
 from .sim.options import NOISE_BOUNDS
-from .sim.scenario import ScenarioError
 
 __all__ = ["main", "run"]
 

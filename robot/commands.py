@@ -9,11 +9,11 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from .maps import oracle_path
+from .core.maps import oracle_path
+from .core.scenario import Scenario, load_scenario
 from .planners import RULEBASES, load_rulebases
 from .sim.generate import generate_scenario, scenario_name, write_scenarios
 from .sim.runner import EpisodeOptions, run_episode
-from .sim.scenario import Scenario, load_scenario
 
 __all__ = ["CommandError", "UsageError", "generate", "run"]
 

@@ -12,8 +12,8 @@ from typing import Any
 
 import fuzzyrules
 
+from ..core.scenario import Scenario
 from ..rulebases import Interface, Overrides, load_engine
-from ..sim.scenario import Scenario
 from .base import Decision, Observation, Planner
 from .baselines import AStarOracle, Bug2
 from .fuzzy_mdp import FuzzyMDP

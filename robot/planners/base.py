@@ -14,7 +14,7 @@ from typing import Protocol
 
 import numpy as np
 
-from ..grid import ViewGrid
+from ..core.grid import ViewGrid
 
 __all__ = ["STEP", "Decision", "LateralGuard", "Observation", "Planner", "border_cells",
            "goal_bearing", "subtarget_cell", "target_visible"]

@@ -10,9 +10,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..maps import DANGER_COST, UnreachableError, oracle_path
-from ..sim.nao import NAO
-from ..sim.scenario import Scenario
+from ..core.maps import DANGER_COST, UnreachableError, oracle_path
+from ..core.nao import NAO
+from ..core.scenario import Scenario
 from .base import STEP, Decision, Observation, goal_bearing
 
 __all__ = ["AStarOracle", "Bug2"]

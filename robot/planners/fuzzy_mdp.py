@@ -16,7 +16,7 @@ import numpy as np
 
 import fuzzyrules
 
-from ..grid import SHAPE, ViewGrid
+from ..core.grid import SHAPE, ViewGrid
 from ..rulebases import Interface
 from .base import (
     STEP,

@@ -16,7 +16,7 @@ import numpy as np
 
 import fuzzyrules
 
-from ..grid import SHAPE
+from ..core.grid import SHAPE
 from ..rulebases import Interface
 from .base import STEP, Decision, Observation, goal_bearing, subtarget_cell, target_visible
 

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..grid import SHAPE
+from ..core.grid import SHAPE
 
 __all__ = ["ACTIONS", "TRANSITIONS", "ValueIteration", "policy_evaluation", "transition_matrices"]
 

@@ -14,9 +14,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..grid import ViewGrid
-from ..sim.nao import NAO
-from ..view_geometry import cell_ground_points
+from ..core.grid import ViewGrid
+from ..core.nao import NAO
+from ..core.view_geometry import cell_ground_points
 from .base import Decision
 
 __all__ = ["ObstacleMemory"]

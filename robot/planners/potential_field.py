@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..view_geometry import cell_ground_points
+from ..core.view_geometry import cell_ground_points
 from .base import STEP, Decision, Observation
 
 __all__ = ["PotentialField"]

@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from robot.sim.scenario import Pose
+from robot.core.scenario import Pose
 
 __all__ = [
     "RESOLUTIONS",

@@ -19,9 +19,9 @@ from typing import Any
 
 import numpy as np
 
-from robot.maps import is_solvable
-from robot.sim.nao import NAO
-from robot.sim.scenario import (
+from robot.core.maps import is_solvable
+from robot.core.nao import NAO
+from robot.core.scenario import (
     BoxObstacle,
     CylinderObstacle,
     DangerBox,

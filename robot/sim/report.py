@@ -9,10 +9,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..grid import cell_bounds
+from ..core.grid import cell_bounds
+from ..core.scenario import BoxObstacle, CylinderObstacle, DangerBox, DangerDisc
 from ..vision import UNKNOWN
 from .runner import EpisodeResult
-from .scenario import BoxObstacle, CylinderObstacle, DangerBox, DangerDisc
 
 __all__ = ["write_metrics", "write_path_png", "write_video"]
 

@@ -18,12 +18,12 @@ from typing import Any
 
 import numpy as np
 
-from ..maps import UnreachableError, oracle_path
+from ..core.maps import UnreachableError, oracle_path
+from ..core.scenario import Pose, Scenario
 from ..planners import Observation, make_planner
 from ..vision import VisionPipeline, VisionStages, load_vision_config, rgb_to_yuyv
 from .camera import CameraSpec, add_image_noise, add_salt_and_pepper, dim
 from .options import EpisodeOptions
-from .scenario import Pose, Scenario
 from .walk import Move, WalkModel, relative, walk_step
 from .world import World
 

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robot.sim.scenario import Pose
+from robot.core.scenario import Pose
 
 __all__ = ["DEFAULT_STEP", "Move", "WalkModel", "apply_move", "odometry_update", "relative",
            "slip", "walk_step", "wrap_angle"]

@@ -20,9 +20,9 @@ from typing import Any
 
 import numpy as np
 
+from robot.core.nao import NAO
+from robot.core.scenario import BoxObstacle, Danger, DangerBox, Obstacle, Pose, Scenario
 from robot.sim.camera import CameraSpec, projection_matrix, view_matrix
-from robot.sim.nao import NAO
-from robot.sim.scenario import BoxObstacle, Danger, DangerBox, Obstacle, Pose, Scenario
 
 __all__ = ["Advance", "Palette", "World"]
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robot.grid import ViewGrid
+from robot.core.grid import ViewGrid
 from robot.planners import PLANNERS, Observation, make_planner
 from robot.planners.base import Decision, border_cells, subtarget_cell
 from robot.planners.fuzzy_mdp import FuzzyMDP, normalise

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from robot.core.scenario import Pose
 from robot.sim.camera import (
     RESOLUTIONS,
     CameraSpec,
@@ -18,7 +19,6 @@ from robot.sim.camera import (
     projection_matrix,
     view_matrix,
 )
-from robot.sim.scenario import Pose
 
 
 def test_footprint_of_the_default_camera():

@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 
 from robot.cli import main
+from robot.core.scenario import Scenario, load_scenario
 from robot.sim.runner import EpisodeOptions, run_episode
-from robot.sim.scenario import Scenario, load_scenario
 from robot.vision import UNKNOWN
 
 SCENARIOS = Path(__file__).resolve().parents[3] / "robot" / "scenarios"

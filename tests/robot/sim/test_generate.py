@@ -7,22 +7,22 @@ from pathlib import Path
 
 import pytest
 
-from robot.maps import is_solvable
-from robot.sim.generate import (
-    KINDS,
-    MARGIN,
-    dump_scenario,
-    generate_scenarios,
-    write_scenarios,
-)
-from robot.sim.nao import NAO
-from robot.sim.scenario import (
+from robot.core.maps import is_solvable
+from robot.core.nao import NAO
+from robot.core.scenario import (
     BoxObstacle,
     CylinderObstacle,
     DangerBox,
     DangerDisc,
     load_scenario,
     loads_scenario,
+)
+from robot.sim.generate import (
+    KINDS,
+    MARGIN,
+    dump_scenario,
+    generate_scenarios,
+    write_scenarios,
 )
 
 SHIPPED = sorted((Path(__file__).parents[3] / "robot" / "scenarios").glob("*.yaml"))

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from robot.sim.scenario import Pose
+from robot.core.scenario import Pose
 from robot.sim.walk import (
     Move,
     WalkModel,

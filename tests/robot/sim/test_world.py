@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
+from robot.core.scenario import Pose, parse_scenario
 from robot.sim.camera import CameraSpec, ground_footprint
-from robot.sim.scenario import Pose, parse_scenario
 from robot.sim.world import Palette, World
 
 RED, GREEN, YELLOW, BLUE = (255, 0, 0), (0, 255, 0), (255, 255, 0), (0, 0, 255)

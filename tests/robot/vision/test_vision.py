@@ -11,8 +11,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from robot import grid as grid_module
-from robot.grid import ViewGrid
+from robot.core import grid as grid_module
+from robot.core.grid import ViewGrid
 from robot.vision import (
     DECODERS,
     LABELS,

@@ -10,8 +10,8 @@ import math
 
 import numpy as np
 
+from ..sim.camera import CameraSpec
 from .grid import SHAPE, cell_bounds
-from .sim.camera import CameraSpec
 
 __all__ = ["cell_ground_points"]
 

@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from robot.maps import UnreachableError, is_solvable, oracle_path, rasterise
-from robot.sim.nao import NAO
-from robot.sim.scenario import parse_scenario
+from robot.core.maps import UnreachableError, is_solvable, oracle_path, rasterise
+from robot.core.nao import NAO
+from robot.core.scenario import parse_scenario
 
 
 def arena(obstacles=(), danger=(), start=(-1.0, 0.0), goal=(1.0, 0.0), size=(3.0, 2.0),

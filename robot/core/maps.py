@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robot.sim.nao import NAO
-from robot.sim.scenario import Scenario
+from robot.core.nao import NAO
+from robot.core.scenario import Scenario
 
 __all__ = [
     "DANGER_COST",

@@ -3,9 +3,9 @@
 Each stage is a pure function: ``yuyv_to_rgb`` (eq. 1) -> ``low_pass`` (§2.2) -> ``segment``
 and ``mode_filter`` (§2.3) -> ``dilate`` (§2.4) -> ``view_grid`` on ``cell_bounds`` (§3).
 ``VisionPipeline`` chains them with one ``VisionConfig`` (robot/config/vision.yaml, read by
-`robot.vision_config` and re-exported here).
+`robot.vision.config` and re-exported here).
 Pixel labels are 0..3 for ``CLASSES`` and ``UNKNOWN`` (4) for colours of no class; the cell
-layout (``cell_bounds``) lives in ``robot.grid`` and is re-exported here.
+layout (``cell_bounds``) lives in ``robot.core.grid`` and is re-exported here.
 """
 
 from __future__ import annotations
@@ -17,8 +17,8 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from robot.grid import CLASSES, SHAPE, CellBounds, ViewGrid, cell_bounds
-from robot.vision_config import (
+from robot.core.grid import CLASSES, SHAPE, CellBounds, ViewGrid, cell_bounds
+from robot.vision.config import (
     AUTHORS_WIDTH,
     DECODERS,
     LABELS,

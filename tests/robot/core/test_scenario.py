@@ -10,8 +10,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from robot.maps import is_solvable
-from robot.sim.scenario import (
+from robot.core.maps import is_solvable
+from robot.core.scenario import (
     MAX_FILE_BYTES,
     BoxObstacle,
     CylinderObstacle,

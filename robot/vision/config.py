@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from robot.grid import CLASSES
+from robot.core.grid import CLASSES
 
 __all__ = ["AUTHORS_WIDTH", "DECODERS", "LABELS", "MAX_PROTOTYPES", "UNKNOWN", "Prototype",
            "VisionConfig", "VisionError", "is_int", "is_odd", "load_vision_config"]
@@ -23,7 +23,7 @@ LABELS = (*CLASSES, "unknown")
 DECODERS = ("paper", "bt601")
 AUTHORS_WIDTH = 160  # the authors' QQVGA frames: every pixel-sized parameter is set at this width
 MAX_PROTOTYPES = 16  # keeps the segmentation scores exact in float32 (robot.vision._Classifier)
-_DEFAULT_PATH = Path(__file__).with_name("config") / "vision.yaml"
+_DEFAULT_PATH = Path(__file__).with_name("vision.yaml")
 _MAX_CONFIG_BYTES = 64 * 1024
 
 

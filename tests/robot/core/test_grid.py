@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from robot.grid import CLASSES, CellBounds, ViewGrid, cell_bounds
+from robot.core.grid import CLASSES, CellBounds, ViewGrid, cell_bounds
 
 OBSTACLE, DANGER, FREE, TARGET = range(4)
 
