@@ -25,7 +25,7 @@ import fuzzyrules
 from fuzzyrules.formats import fll
 
 ROOT = Path(__file__).resolve().parents[1]
-REWARD = ROOT / "rulebases" / "reward.rules"
+REWARD = ROOT / "robot" / "rulebases" / "reward.rules"
 NAMES = ("obstacle", "danger", "free", "target")
 
 

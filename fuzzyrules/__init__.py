@@ -1,7 +1,7 @@
 """fuzzyrules: a fast Takagi-Sugeno fuzzy inference engine with declarative rule files.
 
     import fuzzyrules
-    engine = fuzzyrules.load("rulebases/reward.rules").compile()
+    engine = fuzzyrules.load("robot/rulebases/reward.rules").compile()
     engine.evaluate(obstacle=0.1, danger=0.0, free=0.9, target=0.0)["reward"]
 """
 

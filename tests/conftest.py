@@ -13,7 +13,7 @@ from hypothesis import HealthCheck, settings
 from fuzzyrules.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
-RULEBASES = ROOT / "rulebases"
+RULEBASES = ROOT / "robot" / "rulebases"
 
 # "dev" explores: a new random search each run, failures kept in .hypothesis/ and replayed.
 # "ci" is deterministic: the same examples on every run and no example database, so a run on a

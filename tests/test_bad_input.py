@@ -12,7 +12,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
-REWARD = str(ROOT / "rulebases" / "reward.rules")
+REWARD = str(ROOT / "robot" / "rulebases" / "reward.rules")
 FIG06 = str(ROOT / "robot" / "scenarios" / "fig06.yaml")
 VALID = ("name: t\narena: {size: [4.0, 3.0]}\nstart: {x: -1.5, y: 0.0, yaw: 0}\n"
          "goal: {x: 1.5, y: 0.0, radius: 0.2}\n")

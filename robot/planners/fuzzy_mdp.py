@@ -1,8 +1,8 @@
 """The fuzzy MDP with the danger-aware reward (paper secs. 3.4 and 4): the paper's method.
 
-Each cell's reward comes from the Takagi-Sugeno rules of `rulebases/reward.rules` (Table 5),
+Each cell's reward comes from the Takagi-Sugeno rules of `robot/rulebases/reward.rules` (Table 5),
 value iteration spreads it over the view (Algorithm 1), the value of the cells around the robot
-is normalised (eq. 37), and the rules of `rulebases/heading.rules` turn it into a heading
+is normalised (eq. 37), and the rules of `robot/rulebases/heading.rules` turn it into a heading
 (eqs. 38-39). Both rule files can be edited to change the behaviour.
 """
 

@@ -1,6 +1,6 @@
 """The linguistic method (paper sec. 3.2): Tables 1-2 as rules, forces summed (eqs. 27-29).
 
-`rulebases/linguistic.rules` gives each cell's obstacle push and target pull; the robot walks
+`robot/rulebases/linguistic.rules` gives each cell's obstacle push and target pull; the robot walks
 along the resulting force. When the target is out of view, a virtual target sits in the border
 cell towards the goal (Fig. 7).
 """

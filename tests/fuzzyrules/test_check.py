@@ -68,18 +68,18 @@ def cli(*argv: str) -> tuple[int, str, str]:
 def test_the_shipped_rule_bases_pass_with_one_line_per_check(
         monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(ROOT)
-    code, out, err = cli("rulebases")
+    code, out, err = cli("robot/rulebases")
     assert (code, err) == (0, "All 15 checks hold in 3 files.\n")
     lines = out.splitlines()
-    assert all(re.match(r"rulebases/\w+\.rules:\d+:\d+: (ok|suppressed): ", x) for x in lines)
-    assert "rulebases/reward.rules:73:1: ok: coverage = 0.00193045 >= 0.0015" in lines
-    assert ("rulebases/reward.rules:26:8: ok: coverage of 'reward' is 0.00193 >= the file's own "
-            "threshold 0.0015") in lines
-    assert ("rulebases/heading.rules:32:8: suppressed: coverage of 'phi' is 0, below the "
+    assert all(re.match(r"robot/rulebases/\w+\.rules:\d+:\d+: (ok|suppressed): ", x) for x in lines)
+    assert "robot/rulebases/reward.rules:73:1: ok: coverage = 0.00193045 >= 0.0015" in lines
+    assert ("robot/rulebases/reward.rules:26:8: ok: coverage of 'reward' is 0.00193 >= the file's "
+            "own threshold 0.0015") in lines
+    assert ("robot/rulebases/heading.rules:32:8: suppressed: coverage of 'phi' is 0, below the "
             "threshold 0.01, by design ('# noqa: FR310')") in lines
-    assert ("rulebases/heading.rules:55:1: ok: phi(value[4, 1]=1, value[3, 3]=1) = 0.1309 == "
+    assert ("robot/rulebases/heading.rules:55:1: ok: phi(value[4, 1]=1, value[3, 3]=1) = 0.1309 == "
             "(MEDIUM - SMALL) / 2 = 0.1309 within 1e-12") in lines
-    assert cli("-q", "rulebases") == (0, "", "")
+    assert cli("-q", "robot/rulebases") == (0, "", "")
 
 
 def test_failures_name_the_expectation_and_the_values_seen(

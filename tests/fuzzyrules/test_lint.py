@@ -90,7 +90,7 @@ def test_the_pre_commit_hook_lints_rule_files() -> None:
     [hook] = yaml.safe_load((ROOT / ".pre-commit-hooks.yaml").read_text("utf-8"))
     assert (hook["id"], hook["entry"], hook["language"]) == (
         "fuzzyrules-lint", "fuzzyrules lint", "python")
-    assert re.search(hook["files"], "rulebases/reward.rules")
+    assert re.search(hook["files"], "robot/rulebases/reward.rules")
     assert not re.search(hook["files"], "notes.rules.txt")
 
 

@@ -1,8 +1,8 @@
 """Properties of the shipped rule bases on their declared domains, and of the formatter on
 generated rule texts full of comments, blocks, tables, continuations and odd spacing.
 
-For every file in rulebases/: the strongest rule fires at or above the file's threshold (a file
-that suppresses FR310 is exempt, and must say why); weighted averages stay within the fired
+For every file in robot/rulebases/: the strongest rule fires at or above the file's threshold (a
+file that suppresses FR310 is exempt, and must say why); weighted averages stay within the fired
 consequents; every expect holds; `fmt` leaves it as it is and round-trips it.
 """
 

@@ -15,7 +15,7 @@ import fuzzyrules
 from robot.planners import make_planner
 
 ROOT = Path(__file__).resolve().parents[2]
-RULES = ROOT / "rulebases"
+RULES = ROOT / "robot" / "rulebases"
 FIG06 = str(ROOT / "robot" / "scenarios" / "fig06.yaml")
 HEADING = "(the heading rule file must have input value[5, 5] and output phi)"
 REWARD = ("(the reward rule file must have inputs obstacle, danger, free, target and output "

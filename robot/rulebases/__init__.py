@@ -1,4 +1,4 @@
-"""The rule bases the planners run on: the shipped files in `rulebases/`, or edited copies.
+"""The rule bases the planners run on: the shipped files in `robot/rulebases/`, or edited copies.
 
 Planners name the rule bases they need ("reward", "heading", "linguistic"); a user can point
 any name at another file (``robot-nav run ... --rulebase reward=my_reward.rules``) to change
@@ -20,7 +20,7 @@ from fuzzyrules.errors import Diagnostic, Span
 __all__ = ["NAMES", "RULEBASE_DIR", "Interface", "check_interface", "load_engine",
            "rulebase_path"]
 
-RULEBASE_DIR = Path(__file__).resolve().parents[1] / "rulebases"
+RULEBASE_DIR = Path(__file__).resolve().parent
 NAMES = ("reward", "heading", "linguistic")
 
 Overrides = Mapping[str, str | os.PathLike[str]]
