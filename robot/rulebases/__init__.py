@@ -1,4 +1,4 @@
-"""The rule bases the planners run on: the shipped files in `robot/rulebases/`, or edited copies.
+"""The rule bases the planners run on: the shipped files beside this module, or edited copies.
 
 Planners name the rule bases they need ("reward", "heading", "linguistic"); a user can point
 any name at another file (``robot-nav run ... --rulebase reward=my_reward.rules``) to change
@@ -9,6 +9,7 @@ episode starts, rather than failing mid-episode with a missing key.
 
 from __future__ import annotations
 
+import importlib.resources
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -20,7 +21,8 @@ from fuzzyrules.errors import Diagnostic, Span
 __all__ = ["NAMES", "RULEBASE_DIR", "Interface", "check_interface", "load_engine",
            "rulebase_path"]
 
-RULEBASE_DIR = Path(__file__).resolve().parent
+RULEBASE_DIR = Path(str(importlib.resources.files(__name__)))
+"""The shipped ``*.rules``: package data, so an installed wheel has them (installed as files)."""
 NAMES = ("reward", "heading", "linguistic")
 
 Overrides = Mapping[str, str | os.PathLike[str]]
