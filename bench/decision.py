@@ -20,11 +20,11 @@ from pathlib import Path
 import numpy as np
 
 from robot.core.grid import ViewGrid
+from robot.core.nao import CameraSpec
 from robot.core.scenario import load_scenario
+from robot.episodes import run_named
 from robot.planners import Observation, Planner, make_planner
 from robot.planners.fuzzy_mdp import FuzzyMDP, normalise
-from robot.sim.camera import CameraSpec
-from robot.sim.runner import run_episode
 from robot.sim.walk import relative
 from robot.sim.world import World
 from robot.vision import VisionPipeline, load_vision_config, rgb_to_yuyv
@@ -38,7 +38,7 @@ PLANNERS = ("potential-field", "linguistic", "mdp", "mdp-linear", "fuzzy-mdp", "
 def frames(resolution: str) -> tuple[list[np.ndarray], list[Observation]]:
     """YUYV frames and the observations of a fuzzy-mdp walk of fig17."""
     scenario = load_scenario(ROOT / "robot" / "scenarios" / "fig17.yaml")
-    walk = run_episode(scenario, "fuzzy-mdp")
+    walk = run_named(scenario, "fuzzy-mdp")
     goal = relative(scenario.start, scenario.goal.x, scenario.goal.y)
     decoder = load_vision_config().decoder
     out, observations = [], []

@@ -11,8 +11,9 @@ import argparse
 import platform
 
 from robot.core.scenario import parse_scenario
+from robot.episodes import run_named
 from robot.planners import PLANNERS
-from robot.sim.runner import EpisodeOptions, run_episode
+from robot.sim.runner import EpisodeOptions
 
 HALL = {
     "name": "hall-300-decisions",
@@ -33,7 +34,7 @@ def main() -> int:
     args = parser.parse_args()
     scenario = parse_scenario(HALL, source="bench/episode.py")
     options = EpisodeOptions(resolution=args.resolution, max_steps=300, stuck_steps=10**6)
-    m = run_episode(scenario, args.planner, options).metrics
+    m = run_named(scenario, args.planner, options).metrics
     print(f"{platform.processor() or platform.machine()}: {args.planner} at {args.resolution}: "
           f"{m['steps']} decisions in {m['wall_s']:.2f} s wall "
           f"({1000 * m['wall_s'] / m['steps']:.1f} ms per decision, of which "

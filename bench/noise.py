@@ -24,11 +24,13 @@ from typing import Any
 import numpy as np
 
 from robot.core.maps import oracle_path
+from robot.core.nao import CameraSpec
 from robot.core.scenario import Pose
+from robot.episodes import run_named
 from robot.planners import PLANNERS
-from robot.sim.camera import CameraSpec, add_image_noise, add_salt_and_pepper, dim
+from robot.sim.camera import add_image_noise, add_salt_and_pepper, dim
 from robot.sim.generate import generate_scenario
-from robot.sim.runner import EpisodeOptions, run_episode
+from robot.sim.runner import EpisodeOptions
 from robot.sim.world import World
 from robot.vision import VisionPipeline, rgb_to_yuyv
 
@@ -116,7 +118,7 @@ class Job:
 def work(job: Job) -> dict[str, Any]:
     scenario = generate_scenario(job.seed, job.index)
     options = EpisodeOptions(seed=job.index, **CONDITIONS[job.condition])
-    metrics = run_episode(scenario, job.planner, options).metrics
+    metrics = run_named(scenario, job.planner, options).metrics
     return {**metrics, "condition": job.condition}
 
 

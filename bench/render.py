@@ -13,8 +13,9 @@ from pathlib import Path
 import numpy as np
 from timing import median_seconds
 
+from robot.core.nao import CameraSpec
 from robot.core.scenario import Pose, load_scenario
-from robot.sim.camera import CameraSpec, add_image_noise
+from robot.sim.camera import add_image_noise
 from robot.sim.world import World
 from robot.vision import rgb_to_yuyv
 

@@ -25,8 +25,9 @@ from typing import Any
 
 from .commands import CommandError, UsageError, options, reachable
 from .core.scenario import Scenario, load_scenario
+from .episodes import run_named
 from .sim.generate import generate_scenarios
-from .sim.runner import METRICS, EpisodeOptions, EpisodeResult, run_episode
+from .sim.runner import METRICS, EpisodeOptions, EpisodeResult
 
 __all__ = ["bench", "results_table", "worker_count"]
 
@@ -41,28 +42,38 @@ class _Job:
     timeout: float | None
 
 
+class _Expired(BaseException):
+    """An episode's time is up. Not an Exception (TimeoutError is an OSError), so that no
+    handler on the way, such as one around reading a file, takes it for an error of its own."""
+
+
 def _work(job: _Job) -> dict[str, Any]:
     """One episode's metrics, or a failed row with the error: no exception crosses the pool
     (one that does not unpickle would hang it), and one broken episode spares the others."""
     try:
         with _time_limit(job.timeout):
             return _episode(job)
+    except _Expired as exc:
+        return _failed(job, f"TimeoutError: {exc}")
     except Exception as exc:  # every failure, whatever it is, is reported in its row
         message = (str(exc).strip().splitlines() or [""])[0]
-        return {**dict.fromkeys(METRICS, ""), "scenario": job.scenario.name,
-                "planner": job.planner, "reached": False, "stop_reason": "error", "spl": 0.0,
-                "error": f"{type(exc).__name__}: {message}".rstrip(": ")}
+        return _failed(job, f"{type(exc).__name__}: {message}".rstrip(": "))
+
+
+def _failed(job: _Job, error: str) -> dict[str, Any]:
+    return {**dict.fromkeys(METRICS, ""), "scenario": job.scenario.name, "planner": job.planner,
+            "reached": False, "stop_reason": "error", "spl": 0.0, "error": error}
 
 
 @contextlib.contextmanager
 def _time_limit(seconds: float | None) -> Iterator[None]:
-    """Raise TimeoutError in this (the worker's main) thread after ``seconds``."""
+    """Raise `_Expired` in this (the worker's main) thread after ``seconds``."""
     if seconds is None:
         yield
         return
 
     def expire(signum: int, frame: object) -> None:
-        raise TimeoutError(f"the episode took more than {seconds:g} s (--episode-timeout)")
+        raise _Expired(f"the episode took more than {seconds:g} s (--episode-timeout)")
 
     previous = signal.signal(signal.SIGALRM, expire)
     signal.setitimer(signal.ITIMER_REAL, seconds)
@@ -74,7 +85,7 @@ def _time_limit(seconds: float | None) -> Iterator[None]:
 
 
 def _episode(job: _Job) -> dict[str, Any]:
-    result = run_episode(job.scenario, job.planner, job.options)
+    result = run_named(job.scenario, job.planner, job.options)
     if job.plots == "all" or (job.plots == "failures" and not _success(result)):
         from .sim.report import write_path_png
 

@@ -15,10 +15,10 @@ from collections.abc import Callable, Sequence
 import fuzzyrules
 
 from .core.maps import UnreachableError
+from .core.nao import RESOLUTIONS
 from .core.scenario import ScenarioError
 from .planners import PLANNERS
 from .rulebases import NAMES as RULEBASE_NAMES
-from .sim.camera import RESOLUTIONS
 from .sim.options import NOISE_BOUNDS
 
 __all__ = ["main", "run"]

@@ -11,9 +11,10 @@ from typing import Any
 
 from .core.maps import oracle_path
 from .core.scenario import Scenario, load_scenario
+from .episodes import run_named
 from .planners import RULEBASES, load_rulebases
 from .sim.generate import generate_scenario, scenario_name, write_scenarios
-from .sim.runner import EpisodeOptions, run_episode
+from .sim.runner import EpisodeOptions
 
 __all__ = ["CommandError", "UsageError", "generate", "run"]
 
@@ -81,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
                   f"{total}, {distance:.2f} m to the goal", end="" if tty else "\n",
                   file=sys.stderr, flush=True)
 
-    result = run_episode(scenario, args.planner, episode, progress)
+    result = run_named(scenario, args.planner, episode, progress)
     if tty:
         print(file=sys.stderr)
     written = [write_metrics(result, out), write_path_png(result, out)]

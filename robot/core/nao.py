@@ -1,16 +1,27 @@
-"""NAO H25 V4 dimensions the simulated robot is built from (pure data, no simulator).
+"""NAO H25 V4 facts every layer shares: the body's dimensions and the bottom camera's mounting
+and optics (pure data, no simulator).
 
 Lengths are metres, masses kilograms, in the robot frame of REP 103 (x forward, y left,
 z up, origin on the floor below the torso). Sources: Aldebaran's NAO documentation
 (doc.aldebaran.com, "H25 - Links", "Video camera", "Masses" pages) for the link lengths and
 the camera; everything marked *estimate* is a rounded reading of the robot's drawings.
+Camera: 60.9 x 47.6 degree field of view, CameraBottom at (50.71 mm, 0, 17.74 mm) from the
+head-pitch axis, pitched 39.7 degrees down; plus the authors' HeadPitch of 0.35 rad, which also
+lowers the camera.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, replace
 
-__all__ = ["NAO", "NaoDimensions"]
+__all__ = ["NAO", "RESOLUTIONS", "CameraSpec", "NaoDimensions"]
+
+RESOLUTIONS: dict[str, tuple[int, int]] = {
+    "160x120": (160, 120),  # kQQVGA, the authors' setting
+    "320x240": (320, 240),  # kQVGA
+    "640x480": (640, 480),  # kVGA
+}
 
 
 @dataclass(frozen=True)
@@ -49,3 +60,49 @@ class NaoDimensions:
 
 
 NAO = NaoDimensions()
+
+
+@dataclass(frozen=True)
+class CameraSpec:
+    """Intrinsics and mounting of the bottom camera; lengths in metres."""
+
+    width: int = 160
+    height: int = 120
+    hfov_deg: float = 60.9
+    vfov_deg: float = 47.6
+    height_m: float = 0.464
+    """Camera above the floor in StandInit with the head level (HeadPitch 0)."""
+    pitch_deg: float = 39.7
+    """Optical axis below the head's x axis."""
+    head_pitch_rad: float = 0.35
+    """HeadPitch, positive nods down; it turns the camera about the head-pitch axis."""
+    forward_m: float = 0.05071
+    """Camera ahead of the head-pitch axis, which sits above the robot's origin."""
+    above_axis_m: float = 0.01774
+    """Camera above the head-pitch axis."""
+    near_m: float = 0.01
+    far_m: float = 20.0
+
+    @classmethod
+    def preset(cls, resolution: str) -> CameraSpec:
+        """The default camera at one of ``RESOLUTIONS`` ("160x120", "320x240", "640x480")."""
+        return cls().with_resolution(resolution)
+
+    def with_resolution(self, resolution: str) -> CameraSpec:
+        if resolution not in RESOLUTIONS:
+            raise ValueError(f"unknown resolution {resolution!r} "
+                             f"(expected {', '.join(RESOLUTIONS)})")
+        width, height = RESOLUTIONS[resolution]
+        return replace(self, width=width, height=height)
+
+    @property
+    def total_pitch_rad(self) -> float:
+        """Optical axis below the horizontal: camera pitch plus head pitch."""
+        return math.radians(self.pitch_deg) + self.head_pitch_rad
+
+    def mount(self) -> tuple[float, float]:
+        """(forward, up) of the camera centre in the robot frame, head pitch applied."""
+        c, s = math.cos(self.head_pitch_rad), math.sin(self.head_pitch_rad)
+        axis_z = self.height_m - self.above_axis_m
+        return (self.forward_m * c + self.above_axis_m * s,
+                axis_z - self.forward_m * s + self.above_axis_m * c)

@@ -12,16 +12,17 @@ from typing import Any
 
 import fuzzyrules
 
+from ..core.motion import Move
 from ..core.scenario import Scenario
 from ..rulebases import Interface, Overrides, load_engine
-from .base import Decision, Observation, Planner
+from .base import Observation, Planner
 from .baselines import AStarOracle, Bug2
 from .fuzzy_mdp import FuzzyMDP
 from .linguistic import Linguistic
 from .mdp import LinearReward, MDPPlanner
 from .potential_field import PotentialField
 
-__all__ = ["PLANNERS", "RULEBASES", "Decision", "Observation", "Planner", "load_rulebases",
+__all__ = ["PLANNERS", "RULEBASES", "Move", "Observation", "Planner", "load_rulebases",
            "make_planner"]
 
 Factory = Callable[[Mapping[str, Any]], Planner]

@@ -1,7 +1,7 @@
 """What every planner shares: what it sees, what it decides, and the sub-target of Fig. 9.
 
 A planner sees the 5x5 view grid, its own pose as odometry estimates it and the goal in the
-same frame (the start pose's frame: x forward, y left). It returns a `Decision`, an
+same frame (the start pose's frame: x forward, y left). It returns a `Move`, an
 omnidirectional move in its own frame like NAOqi's ``moveTo(x, y, theta)``. It never touches
 the simulator.
 """
@@ -14,13 +14,12 @@ from typing import Protocol
 
 import numpy as np
 
+from ..core.angles import wrap_angle
 from ..core.grid import ViewGrid
+from ..core.motion import Move
 
-__all__ = ["STEP", "Decision", "LateralGuard", "Observation", "Planner", "border_cells",
+__all__ = ["LateralGuard", "Observation", "Planner", "border_cells",
            "goal_bearing", "subtarget_cell", "target_visible"]
-
-STEP = 0.1  # metres per decision, as in the authors' runs
-
 
 @dataclass(frozen=True)
 class Observation:
@@ -32,33 +31,6 @@ class Observation:
     goal_y: float
 
 
-@dataclass(frozen=True)
-class Decision:
-    """A move in the robot's frame: ``forward`` and ``left`` in metres, ``turn`` in radians
-    (positive turns left)."""
-
-    forward: float
-    left: float
-    turn: float
-
-    @classmethod
-    def towards(cls, heading: float, step: float = STEP, *, careful: bool = True) -> Decision:
-        """Turn to face ``heading`` and walk along it: the authors'
-        ``moveTo(step cos(phi), step sin(phi), phi)``.
-
-        ``careful`` shortens the step to ``step * cos(phi)`` (none beyond 90 degrees): the
-        camera looks ahead, so a sharp turn first looks where it will go before walking there.
-        """
-        if careful:
-            step *= max(0.0, math.cos(heading))
-        return cls(step * math.cos(heading), step * math.sin(heading), heading)
-
-    @property
-    def heading(self) -> float:
-        """The direction of the translation (0 straight ahead, positive to the left)."""
-        return math.atan2(self.left, self.forward) if (self.left or self.forward) else 0.0
-
-
 class Planner(Protocol):
     name: str
 
@@ -66,7 +38,7 @@ class Planner(Protocol):
         """Forget everything about the previous episode."""
         ...
 
-    def decide(self, observation: Observation) -> Decision: ...
+    def decide(self, observation: Observation) -> Move: ...
 
 
 @dataclass
@@ -100,9 +72,8 @@ class LateralGuard:
 
 
 def goal_bearing(o: Observation) -> float:
-    """The goal's direction relative to the robot's heading, in (-pi, pi], positive left."""
-    angle = math.atan2(o.goal_y - o.y, o.goal_x - o.x) - o.yaw
-    return math.atan2(math.sin(angle), math.cos(angle))
+    """The goal's direction relative to the robot's heading, in [-pi, pi), positive left."""
+    return wrap_angle(math.atan2(o.goal_y - o.y, o.goal_x - o.x) - o.yaw)
 
 
 def target_visible(grid: ViewGrid, threshold: float) -> bool:
@@ -133,8 +104,8 @@ def subtarget_cell(bearing: float) -> tuple[int, int]:
 
     A goal behind the robot maps to the near cell on its side.
     """
-    # the authors' convention: pi/2 straight ahead; with bearing in (-pi, pi] the angle lies in
-    # (-pi/2, 3pi/2], so a goal behind falls below the first or above the last boundary
+    # the authors' convention: pi/2 straight ahead; with bearing in [-pi, pi) the angle lies in
+    # [-pi/2, 3pi/2), so a goal behind falls below the first or above the last boundary
     angle = bearing + math.pi / 2
     return _BORDER[sum(1 for b in _BOUNDARIES if angle >= b)]
 

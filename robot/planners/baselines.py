@@ -11,9 +11,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core.maps import DANGER_COST, UnreachableError, oracle_path
+from ..core.motion import STEP, Move
 from ..core.nao import NAO
 from ..core.scenario import Scenario
-from .base import STEP, Decision, Observation, goal_bearing
+from .base import Observation, goal_bearing
 
 __all__ = ["AStarOracle", "Bug2"]
 
@@ -49,7 +50,7 @@ class AStarOracle:
     def reset(self) -> None:
         self._progress = 0
 
-    def decide(self, observation: Observation) -> Decision:
+    def decide(self, observation: Observation) -> Move:
         here = np.array([observation.x, observation.y])
         ahead = self.path[self._progress:]
         self._progress += int(np.argmin(np.linalg.norm(ahead - here, axis=1)))
@@ -57,7 +58,7 @@ class AStarOracle:
         bearing = math.atan2(aim[1] - here[1], aim[0] - here[0]) - observation.yaw
         bearing = math.atan2(math.sin(bearing), math.cos(bearing))
         distance = float(np.linalg.norm(aim - here))
-        return Decision.towards(bearing, min(self.step, distance), careful=False)
+        return Move.towards(bearing, min(self.step, distance))
 
 
 def _resample(points: np.ndarray, spacing: float) -> np.ndarray:
@@ -95,7 +96,7 @@ class Bug2:
     def reset(self) -> None:
         self._following, self._hit_distance, self._start = False, math.inf, None
 
-    def decide(self, observation: Observation) -> Decision:
+    def decide(self, observation: Observation) -> Move:
         o = observation
         if self._start is None:
             self._start = (o.x, o.y)
@@ -105,17 +106,18 @@ class Bug2:
         if not self._following:
             if front:
                 self._following, self._hit_distance = True, distance
-                return Decision(0.0, 0.0, self.turn)
+                return Move(0.0, 0.0, self.turn)
             bearing = goal_bearing(o)
-            return Decision.towards(max(-self.turn, min(self.turn, bearing)), self.step)
+            return Move.towards(max(-self.turn, min(self.turn, bearing)), self.step,
+                                careful=True)
         if self._on_line(o) and distance < self._hit_distance - self.line_tolerance:
             self._following = False
-            return Decision(0.0, 0.0, max(-self.turn, min(self.turn, goal_bearing(o))))
+            return Move(0.0, 0.0, max(-self.turn, min(self.turn, goal_bearing(o))))
         if front:
-            return Decision(0.0, 0.0, self.turn)
+            return Move(0.0, 0.0, self.turn)
         if not right:
-            return Decision.towards(-self.turn, self.step / 2)
-        return Decision(self.step, 0.0, 0.0)
+            return Move.towards(-self.turn, self.step / 2, careful=True)
+        return Move(self.step, 0.0, 0.0)
 
     def _on_line(self, o: Observation) -> bool:
         assert self._start is not None

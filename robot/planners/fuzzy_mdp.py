@@ -17,10 +17,9 @@ import numpy as np
 import fuzzyrules
 
 from ..core.grid import SHAPE, ViewGrid
+from ..core.motion import STEP, Move
 from ..rulebases import Interface
 from .base import (
-    STEP,
-    Decision,
     LateralGuard,
     Observation,
     border_cells,
@@ -187,7 +186,7 @@ class FuzzyMDP:
                     return candidate
         return cell
 
-    def decide(self, observation: Observation) -> Decision:
+    def decide(self, observation: Observation) -> Move:
         self._track(observation)
         rewards = self.reward_map(observation)
         normalised = normalise(self.value_iteration.run(rewards), self.mask)
@@ -200,18 +199,18 @@ class FuzzyMDP:
         if self.memory is not None:
             self.memory.see(o.grid, o.x, o.y, o.yaw)
         if self._blocked(o.grid, phi) or (self.memory is not None and not self.memory.safe(
-                Decision.towards(phi, self.step), o.x, o.y, o.yaw)):
+                Move.towards(phi, self.step, careful=True), o.x, o.y, o.yaw)):
             # never step into an obstacle: turn on the spot, keeping one direction until free
             if not self._turning:
                 side = phi if phi else goal_bearing(observation)
                 self._turning = 1 if side >= 0 else -1
             turn = self.max_turn if self.max_turn is not None else 0.35
-            return Decision(0.0, 0.0, self._turning * turn)
+            return Move(0.0, 0.0, self._turning * turn)
         self._turning = 0
-        decision = Decision.towards(phi, self.step)
+        decision = Move.towards(phi, self.step, careful=True)
         if self.max_turn is not None:
             turn = max(-self.max_turn, min(self.max_turn, decision.turn))
-            decision = Decision(decision.forward, decision.left, turn)
+            decision = Move(decision.forward, decision.left, turn)
         return decision
 
     def _blocked(self, grid: ViewGrid, phi: float) -> bool:

@@ -17,8 +17,9 @@ import numpy as np
 import fuzzyrules
 
 from ..core.grid import SHAPE
+from ..core.motion import STEP, Move
 from ..rulebases import Interface
-from .base import STEP, Decision, Observation, goal_bearing, subtarget_cell, target_visible
+from .base import Observation, goal_bearing, subtarget_cell, target_visible
 
 __all__ = ["Linguistic"]
 
@@ -50,7 +51,8 @@ class Linguistic:
         out = self.rules.evaluate(obstacle=grid.obstacle, target=target)
         return float(out["fx"]), float(out["fy"])
 
-    def decide(self, observation: Observation) -> Decision:
+    def decide(self, observation: Observation) -> Move:
         fx, fy = self.forces(observation)
         phi = math.atan2(fx, fy) if fx or fy else 0.0
-        return Decision.towards(max(-self.max_turn, min(self.max_turn, phi)), self.step)
+        return Move.towards(max(-self.max_turn, min(self.max_turn, phi)), self.step,
+                            careful=True)

@@ -13,7 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .base import STEP, Decision, Observation, goal_bearing, subtarget_cell, target_visible
+from ..core.motion import STEP, Move
+from .base import Observation, goal_bearing, subtarget_cell, target_visible
 from .mdp_core import ValueIteration
 
 __all__ = ["LinearReward", "MDPPlanner"]
@@ -64,20 +65,20 @@ class MDPPlanner:
             rewards = np.where(below, np.minimum(rewards, self.lateral_penalty), rewards)
         return rewards
 
-    def decide(self, observation: Observation) -> Decision:
+    def decide(self, observation: Observation) -> Move:
         values = self.value_iteration.run(self.reward_map(observation))
         near = values[4]
         best = int(np.argmax(near[1:4])) + 1  # the three cells in front (authors' choice)
         side = {1: 1, 2: 0, 3: -1}[best]  # +1 left, -1 right
         if self.rectifier and side and side == -self._last_side:
             self._last_side = 0
-            return Decision(self.step, 0.0, 0.0)
+            return Move(self.step, 0.0, 0.0)
         if side:
             self._last_side = side
         if side == 0:
-            return Decision(self.step, 0.0, 0.0)
+            return Move(self.step, 0.0, 0.0)
         outer = near[0] if side > 0 else near[4]
         wide = outer > near[best]
         lateral = self.step if wide else self.step / 2
         turn = math.pi / 8 if wide else math.pi / 16
-        return Decision(self.step / 2, side * lateral, side * turn)
+        return Move(self.step / 2, side * lateral, side * turn)

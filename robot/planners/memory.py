@@ -15,9 +15,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core.grid import ViewGrid
+from ..core.motion import Move
 from ..core.nao import NAO
 from ..core.view_geometry import cell_ground_points
-from .base import Decision
 
 __all__ = ["ObstacleMemory"]
 
@@ -43,7 +43,7 @@ class ObstacleMemory:
         while len(self._points) > self.frames:
             self._points.popleft()
 
-    def safe(self, decision: Decision, x: float, y: float, yaw: float) -> bool:
+    def safe(self, decision: Move, x: float, y: float, yaw: float) -> bool:
         """Whether the step's end (and its middle) keeps the robot clear of remembered points."""
         points = np.concatenate(list(self._points)) if self._points else np.zeros((0, 2))
         if not len(points) or not (decision.forward or decision.left):

@@ -14,8 +14,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..core.motion import STEP, Move
 from ..core.view_geometry import cell_ground_points
-from .base import STEP, Decision, Observation
+from .base import Observation
 
 __all__ = ["PotentialField"]
 
@@ -49,7 +50,8 @@ class PotentialField:
         repulsion = -self.repulsion * (magnitude[:, None] * r).sum(axis=0)
         return np.asarray(attraction + repulsion)
 
-    def decide(self, observation: Observation) -> Decision:
+    def decide(self, observation: Observation) -> Move:
         fx, fy = self.force(observation)
         phi = math.atan2(fy, fx) if fx or fy else 0.0
-        return Decision.towards(max(-self.max_turn, min(self.max_turn, phi)), self.step)
+        return Move.towards(max(-self.max_turn, min(self.max_turn, phi)), self.step,
+                            careful=True)

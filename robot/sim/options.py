@@ -9,8 +9,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from ..core.nao import RESOLUTIONS
 from ..rulebases import Overrides
-from .camera import RESOLUTIONS
 
 __all__ = ["NOISE_BOUNDS", "EpisodeOptions"]
 

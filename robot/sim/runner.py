@@ -19,12 +19,13 @@ from typing import Any
 import numpy as np
 
 from ..core.maps import UnreachableError, oracle_path
+from ..core.nao import CameraSpec
 from ..core.scenario import Pose, Scenario
-from ..planners import Observation, make_planner
-from ..vision import VisionPipeline, VisionStages, load_vision_config, rgb_to_yuyv
-from .camera import CameraSpec, add_image_noise, add_salt_and_pepper, dim
+from ..planners.base import Observation, Planner
+from ..vision import VisionPipeline, VisionStages, rgb_to_yuyv
+from .camera import add_image_noise, add_salt_and_pepper, dim
 from .options import EpisodeOptions
-from .walk import Move, WalkModel, relative, walk_step
+from .walk import WalkModel, relative, walk_step
 from .world import World
 
 __all__ = ["METRICS", "EpisodeOptions", "EpisodeResult", "StepRecord", "run_episode"]
@@ -56,61 +57,77 @@ class EpisodeResult:
     metrics: dict[str, Any]
 
 
-def run_episode(scenario: Scenario, planner_name: str, options: EpisodeOptions | None = None,
+def run_episode(scenario: Scenario, planner: Planner, *, vision: VisionPipeline | None = None,
+                world: World | None = None, options: EpisodeOptions | None = None,
                 progress: Callable[[int, int, float], None] | None = None) -> EpisodeResult:
-    """Walk ``scenario`` with the named planner; see `EpisodeOptions`."""
+    """Walk ``scenario`` with ``planner``, which is reset first; see `EpisodeOptions`.
+
+    ``vision`` defaults to the packaged settings' pipeline. ``world`` must be built from this
+    scenario and is left open for its owner; without one, a world with the options' camera
+    resolution and window is built for the episode and closed after it.
+    """
     options = options or EpisodeOptions()
+    vision = vision or VisionPipeline()
+    if world is not None:
+        if world.scenario != scenario:
+            raise ValueError(f"run_episode: the world is built from scenario "
+                             f"{world.scenario.name!r}, not {scenario.name!r}")
+        return _walk(scenario, planner, vision, world, options, progress)
+    camera = CameraSpec.preset(options.resolution)
+    with World(scenario, camera=camera, gui=options.gui) as own:
+        return _walk(scenario, planner, vision, own, options, progress)
+
+
+def _walk(scenario: Scenario, planner: Planner, vision: VisionPipeline, world: World,
+          options: EpisodeOptions,
+          progress: Callable[[int, int, float], None] | None) -> EpisodeResult:
     seed = scenario.noise.seed if options.seed is None else options.seed
     image_rng, walk_rng = np.random.default_rng(seed).spawn(2)
     sigma = scenario.noise.image_sigma if options.image_sigma is None else options.image_sigma
     model = WalkModel(slip=scenario.noise.slip if options.slip is None else options.slip,
                       odom_yaw_drift=options.odometry_drift)
     max_steps = options.max_steps or scenario.limits.max_steps
-    planner = make_planner(planner_name, rulebases=options.rulebases, scenario=scenario)
     planner.reset()
-    vision = VisionPipeline(load_vision_config())
     decoder = vision.config.decoder
     goal = relative(scenario.start, scenario.goal.x, scenario.goal.y)
-    camera = CameraSpec.preset(options.resolution)
     true, odom = scenario.start, Pose(0.0, 0.0, 0.0)
     records: list[StepRecord] = []
     best, since_best, reason = math.inf, 0, "step-limit"
     started = time.perf_counter()
-    with World(scenario, camera=camera, gui=options.gui) as world:
-        for step in range(max_steps):
-            rgb = add_salt_and_pepper(
-                add_image_noise(dim(world.render(true), options.brightness), sigma, image_rng),
-                options.salt_pepper, image_rng)
-            frame = rgb_to_yuyv(rgb, decoder)
-            tick = time.perf_counter()
-            stages = vision.process_stages(frame)
-            decision = planner.decide(Observation(stages.grid, odom.x, odom.y, odom.yaw, *goal))
-            latency = (time.perf_counter() - tick) * 1e3
-            move = Move(decision.forward, decision.left, decision.turn)
-            intended, odom = walk_step(true, odom, move, model, walk_rng)
-            advance = world.advance(true, intended)
-            true = advance.pose
-            records.append(StepRecord(true, odom, advance.contact, latency,
-                                      stages if options.keep_stages else None))
-            distance = math.hypot(scenario.goal.x - true.x, scenario.goal.y - true.y)
-            if progress is not None:
-                progress(step + 1, max_steps, distance)
-            if scenario.goal.reached(true.x, true.y):
-                reason = "reached"
+    for step in range(max_steps):
+        rgb = add_salt_and_pepper(
+            add_image_noise(dim(world.render(true), options.brightness), sigma, image_rng),
+            options.salt_pepper, image_rng)
+        frame = rgb_to_yuyv(rgb, decoder)
+        tick = time.perf_counter()
+        stages = vision.process_stages(frame)
+        move = planner.decide(Observation(stages.grid, odom.x, odom.y, odom.yaw, *goal))
+        latency = (time.perf_counter() - tick) * 1e3
+        intended, odom = walk_step(true, odom, move, model, walk_rng)
+        advance = world.advance(true, intended)
+        true = advance.pose
+        records.append(StepRecord(true, odom, advance.contact, latency,
+                                  stages if options.keep_stages else None))
+        distance = math.hypot(scenario.goal.x - true.x, scenario.goal.y - true.y)
+        if progress is not None:
+            progress(step + 1, max_steps, distance)
+        if scenario.goal.reached(true.x, true.y):
+            reason = "reached"
+            break
+        if distance < best - 0.05:
+            best, since_best = distance, 0
+        else:
+            since_best += 1
+            if since_best >= options.stuck_steps:
+                reason = "stuck"
                 break
-            if distance < best - 0.05:
-                best, since_best = distance, 0
-            else:
-                since_best += 1
-                if since_best >= options.stuck_steps:
-                    reason = "stuck"
-                    break
     wall = time.perf_counter() - started
-    return _result(scenario, planner_name, seed, records, reason, wall, options)
+    resolution = f"{world.camera.width}x{world.camera.height}"
+    return _result(scenario, planner.name, seed, records, reason, wall, resolution, options)
 
 
 def _result(scenario: Scenario, planner: str, seed: int, records: list[StepRecord],
-            reason: str, wall: float, options: EpisodeOptions) -> EpisodeResult:
+            reason: str, wall: float, resolution: str, options: EpisodeOptions) -> EpisodeResult:
     poses = [scenario.start, *(r.true for r in records)]
     path = sum(math.hypot(b.x - a.x, b.y - a.y) for a, b in itertools.pairwise(poses))
     danger = sum(scenario.danger_length((a.x, a.y), (b.x, b.y))
@@ -143,7 +160,7 @@ def _result(scenario: Scenario, planner: str, seed: int, records: list[StepRecor
         if records else 0.0,
         "wall_s": round(wall, 3),
         "seed": seed,
-        "resolution": options.resolution,
+        "resolution": resolution,
         "rulebases": {k: str(v) for k, v in options.rulebases.items()},
     }
     return EpisodeResult(scenario, planner, seed, records, reached, reason, oracle_points,

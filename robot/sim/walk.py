@@ -22,18 +22,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robot.core.scenario import Pose
+from ..core.angles import wrap_angle
+from ..core.motion import Move
+from ..core.scenario import Pose
 
-__all__ = ["DEFAULT_STEP", "Move", "WalkModel", "apply_move", "odometry_update", "relative",
-           "slip", "walk_step", "wrap_angle"]
-
-DEFAULT_STEP = 0.1
-"""Metres walked per decision in the authors' runs (NOTES.md section 6)."""
-
-
-def wrap_angle(angle: float) -> float:
-    """The angle in [-pi, pi)."""
-    return (angle + math.pi) % (2 * math.pi) - math.pi
+__all__ = ["WalkModel", "apply_move", "odometry_update", "relative", "slip", "walk_step"]
 
 
 def relative(pose: Pose, x: float, y: float) -> tuple[float, float]:
@@ -41,24 +34,6 @@ def relative(pose: Pose, x: float, y: float) -> tuple[float, float]:
     dx, dy = x - pose.x, y - pose.y
     c, s = math.cos(pose.yaw), math.sin(pose.yaw)
     return c * dx + s * dy, -s * dx + c * dy
-
-
-@dataclass(frozen=True)
-class Move:
-    """A ``moveTo`` command: metres forward and left in the start frame, radians of turn."""
-
-    forward: float
-    left: float
-    turn: float
-
-    @classmethod
-    def towards(cls, heading: float, step: float = DEFAULT_STEP) -> Move:
-        """The authors' ``moveTo(step cos(phi), step sin(phi), phi)`` for heading phi."""
-        return cls(step * math.cos(heading), step * math.sin(heading), heading)
-
-    @property
-    def distance(self) -> float:
-        return math.hypot(self.forward, self.left)
 
 
 @dataclass(frozen=True)

@@ -20,28 +20,30 @@ from typing import Any
 
 import numpy as np
 
-from robot.core.nao import NAO
-from robot.core.scenario import BoxObstacle, Danger, DangerBox, Obstacle, Pose, Scenario
-from robot.sim.camera import CameraSpec, projection_matrix, view_matrix
+from ..core.angles import wrap_angle
+from ..core.nao import NAO, CameraSpec
+from ..core.scenario import BoxObstacle, Danger, DangerBox, Obstacle, Pose, Scenario
+from .camera import projection_matrix, view_matrix
 
 __all__ = ["Advance", "Palette", "World"]
 
 
-def _import_pybullet() -> ModuleType:
-    """pybullet announces its build time on stderr when imported, amid progress lines."""
+def _connect(gui: bool) -> tuple[ModuleType, int]:
+    """pybullet and a new physics client of it. pybullet announces its build time on stderr
+    when first imported, amid progress lines, so file descriptor 2 is silenced around the
+    import and the connect call only: importing this module redirects nothing."""
     sys.stderr.flush()
     saved = os.dup(2)
     try:
         with open(os.devnull, "wb") as null:
             os.dup2(null.fileno(), 2)
             import pybullet
+
+            return pybullet, int(pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT))
     finally:
         os.dup2(saved, 2)
         os.close(saved)
-    return pybullet
 
-
-p = _import_pybullet()
 
 RGB = tuple[int, int, int]
 
@@ -96,10 +98,10 @@ class World:
         self.scenario = scenario
         self.camera = camera or CameraSpec()
         self.palette = palette or Palette()
-        self._cid = p.connect(p.GUI if gui else p.DIRECT)
+        self._p, self._cid = _connect(gui)
         if self._cid < 0:
             raise RuntimeError("pybullet could not open a physics client")
-        self._finalizer = weakref.finalize(self, p.disconnect, physicsClientId=self._cid)
+        self._finalizer = weakref.finalize(self, self._p.disconnect, physicsClientId=self._cid)
         self._obstacles: list[int] = []
         self._build_scene()
         self._robot = self._build_robot()
@@ -126,15 +128,17 @@ class World:
               yaw: float = 0.0, collide: bool = True) -> int:
         """One static body of a primitive shape, visual and (optionally) collision."""
         kw = {"halfExtents": half} if half is not None else {"radius": radius, "length": length}
-        visual = p.createVisualShape(shape, rgbaColor=_rgba(rgb), physicsClientId=self._cid, **kw)
+        visual = self._p.createVisualShape(shape, rgbaColor=_rgba(rgb), physicsClientId=self._cid,
+                                           **kw)
         collision = -1
         if collide:
             ckw = dict(kw) if half is not None else {"radius": radius, "height": length}
-            collision = p.createCollisionShape(shape, physicsClientId=self._cid, **ckw)
-        return int(p.createMultiBody(0.0, collision, visual, basePosition=list(position),
+            collision = self._p.createCollisionShape(shape, physicsClientId=self._cid, **ckw)
+        return int(self._p.createMultiBody(0.0, collision, visual, basePosition=list(position),
                                      baseOrientation=_yaw_quat(yaw), physicsClientId=self._cid))
 
     def _build_scene(self) -> None:
+        p = self._p
         s, pal = self.scenario, self.palette
         w, h = s.arena_size
         t, half_h = WALL_THICKNESS, WALL_HEIGHT / 2
@@ -157,21 +161,22 @@ class World:
     def _obstacle(self, o: Obstacle) -> int:
         if isinstance(o, BoxObstacle):
             sx, sy, sz = o.size
-            return self._body(p.GEOM_BOX, [sx / 2, sy / 2, sz / 2], rgb=self.palette.obstacle,
-                              position=(*o.center, sz / 2), yaw=o.yaw)
-        return self._body(p.GEOM_CYLINDER, radius=o.radius, length=o.height,
+            return self._body(self._p.GEOM_BOX, [sx / 2, sy / 2, sz / 2],
+                              rgb=self.palette.obstacle, position=(*o.center, sz / 2), yaw=o.yaw)
+        return self._body(self._p.GEOM_CYLINDER, radius=o.radius, length=o.height,
                           rgb=self.palette.obstacle, position=(*o.center, o.height / 2))
 
     def _danger(self, d: Danger) -> int:
         at = (*d.center, DANGER_TOP / 2)
         if isinstance(d, DangerBox):
-            return self._body(p.GEOM_BOX, [d.size[0] / 2, d.size[1] / 2, DANGER_TOP / 2],
+            return self._body(self._p.GEOM_BOX, [d.size[0] / 2, d.size[1] / 2, DANGER_TOP / 2],
                               rgb=self.palette.danger, position=at, yaw=d.yaw, collide=False)
-        return self._body(p.GEOM_CYLINDER, radius=d.radius, length=DANGER_TOP,
+        return self._body(self._p.GEOM_CYLINDER, radius=d.radius, length=DANGER_TOP,
                           rgb=self.palette.danger, position=at, collide=False)
 
     def _build_robot(self) -> int:
         """The NAO: a capsule collision base and box/sphere visual links on fixed joints."""
+        p = self._p
         c, n, pal = self._cid, NAO, self.palette
         capsule = p.createCollisionShape(p.GEOM_CAPSULE, radius=n.radius, height=_CAPSULE_TOP,
                                          collisionFramePosition=[0, 0, _CAPSULE_TOP / 2],
@@ -218,12 +223,12 @@ class World:
         self._set_body(pose)
 
     def _set_body(self, pose: Pose) -> None:
-        p.resetBasePositionAndOrientation(self._robot, [pose.x, pose.y, 0.0],
+        self._p.resetBasePositionAndOrientation(self._robot, [pose.x, pose.y, 0.0],
                                           _yaw_quat(pose.yaw), physicsClientId=self._cid)
 
     def _robot_alpha(self, alpha: float) -> None:
         for link, rgb in enumerate(self._robot_colours):
-            p.changeVisualShape(self._robot, link, rgbaColor=_rgba(rgb, alpha),
+            self._p.changeVisualShape(self._robot, link, rgbaColor=_rgba(rgb, alpha),
                                 physicsClientId=self._cid)
 
     def render(self, pose: Pose | None = None, hide_robot: bool = True) -> np.ndarray:
@@ -232,6 +237,7 @@ class World:
         Tiny renderer, ambient light only (no diffuse, specular or shadow), so every face
         shows its palette colour exactly. The robot is made transparent while rendering.
         """
+        p = self._p
         if pose is not None:
             self.place_robot(pose)
         cam = self.camera
@@ -256,6 +262,7 @@ class World:
         Negative means overlap; ``math.inf`` when nothing lies within ``max_distance``.
         The robot is put back where it was.
         """
+        p = self._p
         self._set_body(pose)
         try:
             r = NAO.radius + max_distance
@@ -313,6 +320,6 @@ class World:
 
 
 def _lerp(a: Pose, b: Pose, t: float) -> Pose:
-    turn = math.remainder(b.yaw - a.yaw, 2 * math.pi)
-    return Pose(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y),
-                math.remainder(a.yaw + t * turn, 2 * math.pi))
+    """The pose a fraction ``t`` along a -> b, turning the short way."""
+    turn = wrap_angle(b.yaw - a.yaw)
+    return Pose(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), wrap_angle(a.yaw + t * turn))

@@ -10,7 +10,7 @@ import pytest
 
 from robot.core.grid import ViewGrid
 from robot.planners import PLANNERS, Observation, make_planner
-from robot.planners.base import Decision, border_cells, subtarget_cell
+from robot.planners.base import Move, border_cells, subtarget_cell
 from robot.planners.fuzzy_mdp import FuzzyMDP, normalise
 from robot.planners.mdp import LinearReward, MDPPlanner
 from robot.planners.mdp_core import TRANSITIONS, ValueIteration, policy_evaluation
@@ -26,12 +26,12 @@ def grid(**planes: np.ndarray) -> ViewGrid:
 
 
 def look(planner: str | object, view: ViewGrid, goal: tuple[float, float] = (3.0, 0.0)
-         ) -> Decision:
+         ) -> Move:
     p = make_planner(planner) if isinstance(planner, str) else planner
     return p.decide(Observation(view, 0.0, 0.0, 0.0, *goal))  # type: ignore[attr-defined]
 
 
-def turned(d: Decision) -> float:
+def turned(d: Move) -> float:
     """Which way the move goes: the turn, or the side-step when it does not turn."""
     return d.turn or d.heading
 
@@ -92,7 +92,7 @@ def test_a_linear_reward_with_close_weights_crosses_danger_where_fuzzy_mdp_does_
     danger[1:, 2] = 1.0
     sliver = np.where(danger == 0, 0.02, 0.0)
     view = grid(danger=danger, obstacle=sliver)
-    assert look("mdp-linear", view) == Decision(0.1, 0.0, 0.0)  # straight on, into the danger
+    assert look("mdp-linear", view) == Move(0.1, 0.0, 0.0)  # straight on, into the danger
     assert abs(look("fuzzy-mdp", view).heading) > math.radians(15)
     apart = MDPPlanner(LinearReward(free=-0.1, danger=-2.0), name="mdp-linear")
     assert abs(look(apart, view).heading) > math.radians(15)  # weights far apart: avoided
@@ -165,5 +165,5 @@ def test_mdp_rectifier_never_reverses_the_side_step_on_consecutive_steps() -> No
     planner = MDPPlanner()
     first = look(planner, grid(obstacle=left))
     second = look(planner, grid(obstacle=right))
-    assert first.left > 0 and second == Decision(0.1, 0.0, 0.0)
+    assert first.left > 0 and second == Move(0.1, 0.0, 0.0)
     assert look(planner, grid(obstacle=right)).left < 0  # the flag was reset

@@ -7,15 +7,13 @@ import math
 import numpy as np
 import pytest
 
+from robot.core.nao import RESOLUTIONS, CameraSpec
 from robot.core.scenario import Pose
+from robot.core.view_geometry import camera_pose, ground_footprint
 from robot.sim.camera import (
-    RESOLUTIONS,
-    CameraSpec,
     add_image_noise,
     add_salt_and_pepper,
-    camera_pose,
     dim,
-    ground_footprint,
     projection_matrix,
     view_matrix,
 )

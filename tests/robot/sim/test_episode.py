@@ -10,9 +10,14 @@ from pathlib import Path
 import pytest
 
 from robot.cli import main
+from robot.core.motion import Move
+from robot.core.nao import CameraSpec
 from robot.core.scenario import Scenario, load_scenario
+from robot.episodes import run_named
+from robot.planners import Observation
 from robot.sim.runner import EpisodeOptions, run_episode
-from robot.vision import UNKNOWN
+from robot.sim.world import World
+from robot.vision import UNKNOWN, VisionPipeline
 
 SCENARIOS = Path(__file__).resolve().parents[3] / "robot" / "scenarios"
 FIGURES = sorted(p.stem for p in SCENARIOS.glob("fig*.yaml"))
@@ -25,7 +30,7 @@ def scenario(name: str) -> Scenario:
 
 
 def test_a_short_episode_reaches_the_goal_from_camera_frames_alone() -> None:
-    result = run_episode(scenario("fig06"), "fuzzy-mdp")
+    result = run_named(scenario("fig06"), "fuzzy-mdp")
     m = result.metrics
     assert set(m) >= KEYS
     assert m["reached"] and m["stop_reason"] == "reached" and m["collisions"] == 0
@@ -85,14 +90,14 @@ def test_bad_command_lines_exit_with_a_message(argv: list[str], code: int, messa
 @pytest.mark.slow
 @pytest.mark.parametrize("name", FIGURES)
 def test_fuzzy_mdp_walks_every_figure_without_a_collision(name: str) -> None:
-    m = run_episode(scenario(name), "fuzzy-mdp").metrics
+    m = run_named(scenario(name), "fuzzy-mdp").metrics
     assert m["reached"] and m["collisions"] == 0, m
 
 
 @pytest.mark.slow
 def test_fig17_walks_danger_only_in_the_passage_and_fig18_none() -> None:
     s = scenario("fig17")
-    result = run_episode(s, "fuzzy-mdp")
+    result = run_named(s, "fuzzy-mdp")
     passage, beyond = s.danger[0], s.danger[1]
     poses = [s.start, *(r.true for r in result.steps)]
     on_beyond = sum(Scenario(s.name, s.arena_size, s.start, s.goal, s.obstacles, (beyond,),
@@ -101,19 +106,19 @@ def test_fig17_walks_danger_only_in_the_passage_and_fig18_none() -> None:
     assert result.reached and result.metrics["danger_length_m"] > 0.5  # it crossed the passage
     assert on_beyond == 0.0  # and kept off the patch that has free ground beside it
     del passage
-    assert run_episode(scenario("fig18"), "fuzzy-mdp").metrics["danger_length_m"] == 0.0
+    assert run_named(scenario("fig18"), "fuzzy-mdp").metrics["danger_length_m"] == 0.0
 
 
 @pytest.mark.slow
 def test_the_same_seed_gives_the_same_episode_even_with_noise() -> None:
     options = EpisodeOptions(seed=3, image_sigma=10.0, slip=0.05, salt_pepper=0.01,
                              max_steps=60)
-    runs = [run_episode(scenario("fig14"), "fuzzy-mdp", options) for _ in range(2)]
+    runs = [run_named(scenario("fig14"), "fuzzy-mdp", options) for _ in range(2)]
     volatile = {"wall_s", "decision_ms_median"}
     a, b = ({k: v for k, v in r.metrics.items() if k not in volatile} for r in runs)
     assert a == b
     assert [s.true for s in runs[0].steps] == [s.true for s in runs[1].steps]
-    other = run_episode(scenario("fig14"), "fuzzy-mdp",
+    other = run_named(scenario("fig14"), "fuzzy-mdp",
                         EpisodeOptions(seed=4, image_sigma=10.0, slip=0.05, max_steps=60))
     assert [s.true for s in other.steps] != [s.true for s in runs[0].steps]
 
@@ -126,7 +131,7 @@ def test_bench_runs_episodes_in_workers_and_writes_a_table(tmp_path: Path) -> No
     assert code == 0
     rows = (tmp_path / "results.csv").read_text().splitlines()
     assert len(rows) == 5 and rows[0] == ",".join(
-        [k for k in run_episode(scenario("fig06"), "astar-oracle").metrics if k != "rulebases"]
+        [k for k in run_named(scenario("fig06"), "astar-oracle").metrics if k != "rulebases"]
         + ["error"])
     table = (tmp_path / "results.md").read_text()
     assert "| fuzzy-mdp | 2 | 100% |" in table and "| astar-oracle | 2 | 100% |" in table
@@ -157,12 +162,42 @@ def test_episode_options_refuse_values_no_episode_could_use(options: dict, messa
 def test_in_the_dark_the_robot_sees_only_obstacles_and_stays_put_safely() -> None:
     # At 15% of the light every colour decodes near black, which the vision labels unknown; a
     # cell with no known pixel counts as obstacle, so the robot turns on the spot.
-    dark = run_episode(scenario("fig06"), "fuzzy-mdp",
+    dark = run_named(scenario("fig06"), "fuzzy-mdp",
                        EpisodeOptions(brightness=0.15, max_steps=20, keep_stages=True))
     first = dark.steps[0].stages
     assert (first.labels == UNKNOWN).mean() > 0.9
     assert (first.grid.probabilities[0] == 1.0).all()  # class 0: obstacle
     assert not dark.reached and dark.metrics["collisions"] == 0
     assert dark.metrics["path_length_m"] < 0.05
-    lit = run_episode(scenario("fig06"), "fuzzy-mdp", EpisodeOptions(brightness=0.8))
+    lit = run_named(scenario("fig06"), "fuzzy-mdp", EpisodeOptions(brightness=0.8))
     assert lit.reached and lit.metrics["collisions"] == 0
+
+
+class Straight:
+    """A planner of the test's own: always one step straight on."""
+
+    name = "straight"
+
+    def __init__(self) -> None:
+        self.resets = 0
+
+    def reset(self) -> None:
+        self.resets += 1
+
+    def decide(self, observation: Observation) -> Move:
+        return Move(0.1, 0.0, 0.0)
+
+
+def test_an_episode_runs_the_parts_it_is_given_and_leaves_the_world_open() -> None:
+    s, planner = scenario("fig06"), Straight()
+    with World(s, camera=CameraSpec.preset("320x240")) as world:
+        result = run_episode(s, planner, vision=VisionPipeline(), world=world,
+                             options=EpisodeOptions(max_steps=3))
+        assert world.render().shape == (240, 320, 3)  # still open: its owner closes it
+    assert planner.resets == 1 and len(result.steps) == 3
+    assert (result.metrics["planner"], result.metrics["resolution"]) == ("straight", "320x240")
+
+
+def test_a_world_of_another_scenario_is_refused() -> None:
+    with World(scenario("fig08")) as world, pytest.raises(ValueError, match="fig08"):
+        run_episode(scenario("fig06"), Straight(), world=world)

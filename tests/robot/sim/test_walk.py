@@ -7,15 +7,15 @@ import math
 import numpy as np
 import pytest
 
+from robot.core.angles import wrap_angle
+from robot.core.motion import Move
 from robot.core.scenario import Pose
 from robot.sim.walk import (
-    Move,
     WalkModel,
     apply_move,
     odometry_update,
     relative,
     walk_step,
-    wrap_angle,
 )
 
 

@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
+from robot.core.nao import CameraSpec
 from robot.core.scenario import Pose, parse_scenario
-from robot.sim.camera import CameraSpec, ground_footprint
+from robot.core.view_geometry import ground_footprint
 from robot.sim.world import Palette, World
 
 RED, GREEN, YELLOW, BLUE = (255, 0, 0), (0, 255, 0), (255, 255, 0), (0, 0, 255)
@@ -134,8 +137,9 @@ def test_two_worlds_render_identical_frames_and_close_independently():
 
 @pytest.mark.slow
 def test_three_hundred_wandering_steps_touch_but_never_pass_through():
+    from robot.core.motion import Move
     from robot.sim.camera import add_image_noise
-    from robot.sim.walk import Move, WalkModel, walk_step
+    from robot.sim.walk import WalkModel, walk_step
     from robot.vision import rgb_to_yuyv
 
     obstacles = [{"shape": "box", "center": [0.3, 0.0], "size": [0.3, 0.6, 0.4], "yaw": 10}]
@@ -154,3 +158,11 @@ def test_three_hundred_wandering_steps_touch_but_never_pass_through():
             true = result.pose
             assert not world.collides(true)  # contact stops the robot; it never passes through
     assert contacts > 0  # the wandering walk does bump into things
+
+
+def test_importing_the_world_neither_imports_pybullet_nor_touches_stderr() -> None:
+    code = ("import sys, robot.sim.world; assert 'pybullet' not in sys.modules; "
+            "print('still here', file=sys.stderr)")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            timeout=60, check=False)
+    assert (result.returncode, result.stderr) == (0, "still here\n")
