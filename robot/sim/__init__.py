@@ -1,6 +1,7 @@
-"""The simulation: scenarios, the NAO model, its camera and walk, and the PyBullet world.
+"""The simulation: the PyBullet world, the walk, the episode runner and its reports.
 
-The pure modules (``scenario``, ``nao``, ``camera``, ``walk``, ``generate``) import numpy and
-yaml only; ``robot.sim.world`` is the one module that imports pybullet, so import it by name
-(``from robot.sim.world import World``) where a simulator is wanted.
+It sits above core, vision and planners, and nothing below imports it. The pure modules
+(``camera``, ``walk``, ``options``, ``generate``) import numpy and yaml only;
+``robot.sim.world`` is the one module that imports pybullet (when the first World is built),
+so import it by name (``from robot.sim.world import World``) where a simulator is wanted.
 """
