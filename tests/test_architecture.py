@@ -17,7 +17,6 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-PENDING = pytest.mark.xfail(strict=False, reason="robot restructure pending")
 PACKAGES = ["fuzzyrules", "robot"]
 
 Graph = dict[str, set[str]]
@@ -121,10 +120,48 @@ def test_graph_is_read_from_the_sources(package: str) -> None:
     assert len(graph) > 5 and any(graph.values())
 
 
-@PENDING
-def test_robot_planners_import_nothing_of_the_simulator() -> None:
-    graph = import_graph("robot")
-    offending = {(m, t) for m, targets in graph.items()
-                 if m == "robot.planners" or m.startswith("robot.planners.")
-                 for t in targets if t == "robot.sim" or t.startswith("robot.sim.")}
-    assert not offending, f"robot.planners imports robot.sim: {sorted(offending)}"
+# Each layer and the layers it may import (itself included); a module outside every layer
+# listed (the application modules on top) may import anything.
+LAYERS = {
+    "robot": {
+        "robot.core": ("robot.core",),
+        "robot.vision": ("robot.core", "robot.vision"),
+        "robot.rulebases": ("robot.core", "robot.rulebases"),
+        "robot.planners": ("robot.core", "robot.rulebases", "robot.planners"),
+        "robot.sim": ("robot.core", "robot.vision", "robot.rulebases", "robot.planners",
+                      "robot.sim"),
+    },
+    "fuzzyrules": {
+        "fuzzyrules.model": ("fuzzyrules.errors",),
+        "fuzzyrules.engine": ("fuzzyrules.engine", "fuzzyrules.model", "fuzzyrules.errors",
+                              "fuzzyrules.limits", "fuzzyrules.language.arithmetic",
+                              "fuzzyrules.rule_base"),
+        "fuzzyrules.language": ("fuzzyrules.language", "fuzzyrules.model", "fuzzyrules.errors",
+                                "fuzzyrules.limits", "fuzzyrules.codes", "fuzzyrules.rule_base",
+                                "fuzzyrules.engine.membership", "fuzzyrules.engine.operators",
+                                "fuzzyrules.engine.formulas"),
+        "fuzzyrules.analysis": ("fuzzyrules.analysis", "fuzzyrules.engine", "fuzzyrules.language",
+                                "fuzzyrules.model", "fuzzyrules.errors", "fuzzyrules.rule_base"),
+    },
+}
+
+
+def _within(module: str, prefixes: tuple[str, ...]) -> bool:
+    return any(module == p or module.startswith(p + ".") for p in prefixes)
+
+
+@pytest.mark.parametrize("package", PACKAGES)
+def test_each_layer_imports_only_the_layers_below_it(package: str) -> None:
+    graph = import_graph(package)
+    offending = sorted((module, target) for module, targets in graph.items()
+                       for layer, allowed in LAYERS[package].items() if _within(module, (layer,))
+                       for target in targets if not _within(target, allowed))
+    assert not offending, f"imports across the layers: {offending}"
+
+
+def test_the_layer_check_can_fail() -> None:
+    """A guard on the guard: planners importing the simulator would be caught."""
+    graph = {"robot.planners.x": {"robot.sim.world"}}
+    allowed = LAYERS["robot"]["robot.planners"]
+    assert not _within("robot.sim.world", allowed)
+    assert [t for t in graph["robot.planners.x"] if not _within(t, allowed)] == ["robot.sim.world"]

@@ -1,8 +1,8 @@
 """The fuzzy MDP with the danger-aware reward (paper secs. 3.4 and 4): the paper's method.
 
-Each cell's reward comes from the Takagi-Sugeno rules of `rulebases/reward.rules` (Table 5),
+Each cell's reward comes from the Takagi-Sugeno rules of `robot/rulebases/reward.rules` (Table 5),
 value iteration spreads it over the view (Algorithm 1), the value of the cells around the robot
-is normalised (eq. 37), and the rules of `rulebases/heading.rules` turn it into a heading
+is normalised (eq. 37), and the rules of `robot/rulebases/heading.rules` turn it into a heading
 (eqs. 38-39). Both rule files can be edited to change the behaviour.
 """
 
@@ -16,11 +16,10 @@ import numpy as np
 
 import fuzzyrules
 
-from ..grid import SHAPE, ViewGrid
+from ..core.grid import SHAPE, ViewGrid
+from ..core.motion import STEP, Move
 from ..rulebases import Interface
 from .base import (
-    STEP,
-    Decision,
     LateralGuard,
     Observation,
     border_cells,
@@ -36,20 +35,13 @@ __all__ = ["FuzzyMDP", "heading_cells", "normalise"]
 
 def heading_cells(heading: fuzzyrules.Engine) -> np.ndarray:
     """A (5, 5) mask of the cells the heading rules look at (Table 4's neighbourhood)."""
+    mentioned = {p.variable for r in heading.rule_base.rules
+                 for p in fuzzyrules.model.propositions(r.antecedent)}
     mask = np.zeros(SHAPE, dtype=bool)
     for v in heading.rule_base.inputs:
-        if v.array == "value" and any(_mentions(r.antecedent, v.name)
-                                      for r in heading.rule_base.rules):
+        if v.array == "value" and v.name in mentioned:
             mask[v.index] = True
     return mask
-
-
-def _mentions(a: fuzzyrules.model.Antecedent, name: str) -> bool:
-    if isinstance(a, fuzzyrules.model.Proposition):
-        return a.variable == name
-    if isinstance(a, fuzzyrules.model.Not):
-        return _mentions(a.operand, name)
-    return any(_mentions(o, name) for o in a.operands)
 
 
 def normalise(values: np.ndarray, mask: np.ndarray) -> np.ndarray:
@@ -187,7 +179,7 @@ class FuzzyMDP:
                     return candidate
         return cell
 
-    def decide(self, observation: Observation) -> Decision:
+    def decide(self, observation: Observation) -> Move:
         self._track(observation)
         rewards = self.reward_map(observation)
         normalised = normalise(self.value_iteration.run(rewards), self.mask)
@@ -200,18 +192,18 @@ class FuzzyMDP:
         if self.memory is not None:
             self.memory.see(o.grid, o.x, o.y, o.yaw)
         if self._blocked(o.grid, phi) or (self.memory is not None and not self.memory.safe(
-                Decision.towards(phi, self.step), o.x, o.y, o.yaw)):
+                Move.towards(phi, self.step, careful=True), o.x, o.y, o.yaw)):
             # never step into an obstacle: turn on the spot, keeping one direction until free
             if not self._turning:
                 side = phi if phi else goal_bearing(observation)
                 self._turning = 1 if side >= 0 else -1
             turn = self.max_turn if self.max_turn is not None else 0.35
-            return Decision(0.0, 0.0, self._turning * turn)
+            return Move(0.0, 0.0, self._turning * turn)
         self._turning = 0
-        decision = Decision.towards(phi, self.step)
+        decision = Move.towards(phi, self.step, careful=True)
         if self.max_turn is not None:
             turn = max(-self.max_turn, min(self.max_turn, decision.turn))
-            decision = Decision(decision.forward, decision.left, turn)
+            decision = Move(decision.forward, decision.left, turn)
         return decision
 
     def _blocked(self, grid: ViewGrid, phi: float) -> bool:

@@ -1,6 +1,6 @@
 """The linguistic method (paper sec. 3.2): Tables 1-2 as rules, forces summed (eqs. 27-29).
 
-`rulebases/linguistic.rules` gives each cell's obstacle push and target pull; the robot walks
+`robot/rulebases/linguistic.rules` gives each cell's obstacle push and target pull; the robot walks
 along the resulting force. When the target is out of view, a virtual target sits in the border
 cell towards the goal (Fig. 7).
 """
@@ -16,9 +16,10 @@ import numpy as np
 
 import fuzzyrules
 
-from ..grid import SHAPE
+from ..core.grid import SHAPE
+from ..core.motion import STEP, Move
 from ..rulebases import Interface
-from .base import STEP, Decision, Observation, goal_bearing, subtarget_cell, target_visible
+from .base import Observation, goal_bearing, subtarget_cell, target_visible
 
 __all__ = ["Linguistic"]
 
@@ -50,7 +51,8 @@ class Linguistic:
         out = self.rules.evaluate(obstacle=grid.obstacle, target=target)
         return float(out["fx"]), float(out["fy"])
 
-    def decide(self, observation: Observation) -> Decision:
+    def decide(self, observation: Observation) -> Move:
         fx, fy = self.forces(observation)
         phi = math.atan2(fx, fy) if fx or fy else 0.0
-        return Decision.towards(max(-self.max_turn, min(self.max_turn, phi)), self.step)
+        return Move.towards(max(-self.max_turn, min(self.max_turn, phi)), self.step,
+                            careful=True)
