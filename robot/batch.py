@@ -18,7 +18,9 @@ import os
 import signal
 import statistics
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -29,7 +31,7 @@ from .episodes import run_named
 from .sim.generate import generate_scenarios
 from .sim.runner import METRICS, EpisodeOptions, EpisodeResult
 
-__all__ = ["bench", "results_table", "worker_count"]
+__all__ = ["bench", "results_table", "run_jobs", "worker_count"]
 
 
 @dataclass(frozen=True)
@@ -150,12 +152,11 @@ def _bench(args: argparse.Namespace, jobs: list[_Job]) -> int:
     print(f"{len(jobs)} episode{'s' if len(jobs) > 1 else ''} in {workers} worker "
           f"process{'es' if workers > 1 else ''}", file=sys.stderr)
     rows = []
-    with multiprocessing.get_context("spawn").Pool(workers) as pool:
-        for k, metrics in enumerate(pool.imap_unordered(_work, jobs), start=1):
-            rows.append(metrics)
-            done = int(30 * k / len(jobs))
-            print(f"\r[{'#' * done}{'.' * (30 - done)}] {k}/{len(jobs)} episodes",
-                  end="", file=sys.stderr, flush=True)
+    for k, metrics in enumerate(run_jobs(jobs, workers), start=1):
+        rows.append(metrics)
+        done = int(30 * k / len(jobs))
+        print(f"\r[{'#' * done}{'.' * (30 - done)}] {k}/{len(jobs)} episodes",
+              end="", file=sys.stderr, flush=True)
     print(file=sys.stderr)
     rows.sort(key=lambda m: (m["planner"], m["scenario"]))
     _write_csv(rows, out / "results.csv")
@@ -168,6 +169,37 @@ def _bench(args: argparse.Namespace, jobs: list[_Job]) -> int:
         print(f"robot-nav bench: {failed} of {len(rows)} episodes failed with an error (the "
               f"error column of {out / 'results.csv'})", file=sys.stderr)
     return 1 if failed else 0
+
+
+def run_jobs(jobs: list[_Job], workers: int,
+             work: Callable[[_Job], dict[str, Any]] = _work) -> Iterator[dict[str, Any]]:
+    """Each job's row as it finishes. A worker that dies outright (killed, out of memory, a
+    crash in native code) breaks the pool: the episodes it takes with it become failed rows,
+    where multiprocessing.Pool would wait for them for ever."""
+    pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
+    try:
+        futures = {pool.submit(work, job): job for job in jobs}
+        for future in as_completed(futures):
+            try:
+                yield future.result()
+            except BrokenProcessPool:
+                yield _failed(futures[future], "WorkerDied: a worker process died (killed or "
+                              "crashed) before this episode finished")
+    except BaseException:  # Ctrl-C, or the reader stopped: no episode may run on unseen
+        _stop(pool)
+        raise
+    pool.shutdown()
+
+
+def _stop(pool: ProcessPoolExecutor) -> None:
+    """Cancel what has not started and end the workers now: shutdown() alone would wait for
+    every queued episode. (Python 3.14 has pool.terminate_workers(); 3.11 has no public way.)"""
+    processes = list(getattr(pool, "_processes", {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        process.terminate()
+    for process in processes:
+        process.join(5)
 
 
 def _write_csv(rows: list[dict[str, Any]], path: Path) -> None:
