@@ -145,8 +145,8 @@ class _Writer:
         if o.hold and no_default:
             yield "    DEFAULT := NC;"
         elif o.default is not None:
-            if math.isnan(o.default):
-                self.extension(f"output '{o.name}' defaulting to NaN")
+            if not math.isfinite(o.default):  # IEC 61131-7 numbers are finite literals
+                self.extension(f"output '{o.name}' defaulting to {_n(o.default)}")
             yield f"    DEFAULT := {_n(o.default)};"
         if o.universe is not None:
             yield f"    RANGE := ({_n(o.universe.low)} .. {_n(o.universe.high)});"

@@ -1,7 +1,8 @@
 """Tokens of IEC 61131-7 Fuzzy Control Language text, and the vocabulary both directions share.
 
 Keywords are case-insensitive; names are kept as written. Comments are ``(* ... *)``,
-``/* ... */`` and ``// ...`` to the end of the line.
+``/* ... */`` and ``// ...`` to the end of the line. ``-inf`` is one number token, as
+FuzzyLite's importer reads it (``inf`` and ``nan`` are words that read as numbers anyway).
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ _TOKEN = re.compile(r"""
     (?P<space>\s+)
   | (?P<comment>\(\*.*?\*\)|/\*.*?\*/|//[^\n]*)
   | (?P<open>\(\*|/\*)
-  | (?P<number>[+-]?(?:\d+(?:\.\d+)?|\.\d+)(?:[eE][+-]?\d+)?)
+  | (?P<number>[+-]?(?:\d+(?:\.\d+)?|\.\d+)(?:[eE][+-]?\d+)?|[+-](?:inf|nan)\b)
   | (?P<name>[A-Za-z_][A-Za-z0-9_]*)
   | (?P<op>:=|\.\.|[():;,|^*+\-/])
 """, re.VERBOSE | re.DOTALL)

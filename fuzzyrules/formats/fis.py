@@ -119,6 +119,10 @@ class _Writer:
     def outputs(self) -> Iterator[str]:
         for k, o in enumerate(self.rb.outputs, 1):
             low, high = output_range(self.rb, o)
+            if o.default is not None and math.isinf(o.default):
+                raise ExportError(f"output '{o.name}': .fis writes a default as the middle "
+                                  f"of the output's range, and no range has {_n(o.default)} "
+                                  "in its middle")
             if o.default is not None and math.isfinite(o.default) \
                     and o.default != 0.5 * (low + high):
                 radius = max(abs(low - o.default), abs(high - o.default), 1.0)

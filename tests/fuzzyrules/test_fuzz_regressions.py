@@ -213,3 +213,29 @@ def test_a_fis_name_shared_by_an_input_and_an_output_is_refused() -> None:
                                   "if x is t then y = 1\n"), ".fis")
     error = _refused(text.replace("Name='x'", "Name='y'"), "f.fis")
     assert error.code == "FR110" and "'y'" in error.message
+
+
+# --- exports that must read back ----------------------------------------------------------
+
+_DEFAULT_MINUS_INF = ("input x on [0, 1], outside allow:\n    t = ramp(0, 1)\n"
+                      "output y : weighted_average, default -inf\nif x is t then y = 1\n")
+
+
+def test_an_infinite_fcl_default_reads_back_as_fuzzylite_reads_it() -> None:
+    # FuzzyLite's FclImporter parses DEFAULT and RANGE values with Op::toScalar, which takes
+    # "inf" and "-inf"; x = 0 fires no rule (ramp(0, 1) is 0 there), so y is the default.
+    text = dumps(fuzzyrules.loads(_DEFAULT_MINUS_INF), ".fcl")
+    assert "DEFAULT := -inf;" in text
+    back = reads(text, "f.fcl")
+    assert back.outputs[0].default == float("-inf")
+    assert back.compile().evaluate(x=0.0) == {"y": float("-inf")}
+
+
+def test_an_infinite_default_is_refused_where_the_format_cannot_say_it() -> None:
+    # IEC 61131-7 numbers are finite literals; .fis says a default as the middle of a range,
+    # and no range has -inf in its middle.
+    rb = fuzzyrules.loads(_DEFAULT_MINUS_INF)
+    with pytest.raises(fuzzyrules.formats.ExportError, match="-inf"):
+        fuzzyrules.formats.fcl.dumps(rb, extensions=False)
+    with pytest.raises(fuzzyrules.formats.ExportError, match="-inf"):
+        dumps(rb, ".fis")
