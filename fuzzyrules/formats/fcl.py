@@ -20,6 +20,7 @@ from ..rule_base import RuleBase
 from .fcl_lexer import CONJUNCTIONS, DISJUNCTIONS, KEYWORDS
 from .fcl_reader import loads
 from .fll_terms import write_input_term
+from .reading import MAX_NESTING
 from .writing import ExportError, foreign_names
 
 __all__ = ["dumps", "loads"]
@@ -195,7 +196,14 @@ class _Writer:
             self.generated[a.output][a.value]  # type: ignore[index]
         return " ".join([self.names[a.output], "IS", *a.hedges, term])
 
-    def condition(self, a: m.Antecedent, rule: m.Rule) -> str:
+    def condition(self, a: m.Antecedent, rule: m.Rule, depth: int = 0) -> str:
+        """``a`` in FCL, parenthesised only where the reader's left fold needs it: under
+        ``NOT`` and around compound operands, except a first operand of the same operator
+        (``(a AND b) AND c`` folds as ``a AND b AND c``; ``a AND (b AND c)`` rounds otherwise).
+        ``depth`` counts the levels open as the reader does (``NOT`` and ``(`` one each)."""
+        if depth > MAX_NESTING:
+            raise ExportError(f"{rule.label}: the condition nests deeper than the "
+                              f"{MAX_NESTING} levels (NOT and parentheses) FCL is read with")
         if isinstance(a, m.Proposition):
             if a.term == m.ANY or [h for h in a.hedges if h != "not"] or len(a.hedges) > 1:
                 self.extension(f"{rule.label}: hedges or 'any' in a condition")
@@ -203,9 +211,11 @@ class _Writer:
             hedges = ["NOT" if h == "not" else h for h in a.hedges]
             return " ".join([self.names[a.variable], "IS", *hedges, term])
         if isinstance(a, m.Not):
-            return f"NOT ({self.condition(a.operand, rule)})"
-        word = " AND " if isinstance(a, m.And) else " OR "
-        return "(" + word.join(self.condition(o, rule) for o in a.operands) + ")"
+            return f"NOT ({self.condition(a.operand, rule, depth + 2)})"
+        parts = [self.condition(o, rule, depth) if isinstance(o, (m.Proposition, m.Not)) or
+                 (k == 0 and type(o) is type(a)) else f"({self.condition(o, rule, depth + 1)})"
+                 for k, o in enumerate(a.operands)]
+        return (" AND " if isinstance(a, m.And) else " OR ").join(parts)
 
 
 def dumps(rb: RuleBase, *, extensions: bool = True) -> str:

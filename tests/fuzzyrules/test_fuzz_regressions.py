@@ -239,3 +239,29 @@ def test_an_infinite_default_is_refused_where_the_format_cannot_say_it() -> None
         fuzzyrules.formats.fcl.dumps(rb, extensions=False)
     with pytest.raises(fuzzyrules.formats.ExportError, match="-inf"):
         dumps(rb, ".fis")
+
+
+_NOT_X = ("input x on [0, 1]:\n    t = ramp(0, 1)\noutput y : weighted_average, default 0\n"
+          "if {} then y = 1\n")
+
+
+def test_fcl_conditions_carry_no_parentheses_the_left_fold_does_not_need() -> None:
+    # 64 levels of parentheses are the most rule text allows, around 65 nested `and`s; the
+    # FCL reader allows 64 too, so one pair per inner `and` (none around the whole) reads back.
+    condition = "x is t and x is t"
+    for _ in range(64):
+        condition = f"x is t and ({condition})"
+    text = dumps(fuzzyrules.loads(_NOT_X.format(condition)), ".fcl")
+    rule = next(line for line in text.splitlines() if "RULE 1" in line)
+    assert rule.count("(") == 64 and "IF x IS t AND (" in rule
+    reads(text, "f.fcl")
+    left = dumps(fuzzyrules.loads(_NOT_X.format("(x is t and x is t) and x is t")), ".fcl")
+    assert "IF x IS t AND x IS t AND x IS t THEN" in left
+
+
+def test_an_fcl_condition_nested_beyond_the_reader_s_limit_is_refused() -> None:
+    # Each `not` is written NOT ( ... ): two levels; 33 of them are 66 > 64.
+    rb = fuzzyrules.loads(_NOT_X.format("not " * 33 + "x is t"))
+    with pytest.raises(fuzzyrules.formats.ExportError, match="64 levels"):
+        dumps(rb, ".fcl")
+    reads(dumps(fuzzyrules.loads(_NOT_X.format("not " * 32 + "x is t")), ".fcl"), "f.fcl")
