@@ -84,6 +84,8 @@ def read_input_term(reader: Reader, name: str, cls: Token, params: Sequence[Toke
         values = _height(reader, name, values, arity, params)
     if family == "rectangle" and len(values) == 2 and values[0] > values[1]:
         values.reverse()  # FuzzyLite orders the ends itself
+    if family == "rectangle" and len(values) == 2 and values[0] == values[1]:
+        family, values = "singleton", values[:1]  # FuzzyLite: 1 at v, 0 elsewhere
     return building.term(reader, name, family, values, where)
 
 

@@ -265,3 +265,20 @@ def test_an_fcl_condition_nested_beyond_the_reader_s_limit_is_refused() -> None:
     with pytest.raises(fuzzyrules.formats.ExportError, match="64 levels"):
         dumps(rb, ".fcl")
     reads(dumps(fuzzyrules.loads(_NOT_X.format("not " * 32 + "x is t")), ".fcl"), "f.fcl")
+
+
+def test_an_input_singleton_survives_fll_as_fuzzylite_evaluates_it() -> None:
+    fl = pytest.importorskip("fuzzylite")
+    rb = fuzzyrules.loads("input x on [0, 2]:\n    s = singleton(1)\n"
+                          "output y : weighted_average, default 0\nif x is s then y = 3\n")
+    text = dumps(rb, ".fll")
+    assert "Rectangle 1 1" in text
+    back = reads(text, "f.fll")
+    assert back.inputs[0].terms[0].family == "singleton"
+    points = np.array([0.5, 1.0, 1.5])
+    engine = fl.FllImporter().from_string(text)
+    engine.input_variable("x").value = points
+    engine.process()
+    theirs = np.asarray(engine.output_variable("y").value, dtype=float)
+    assert theirs.tolist() == [0.0, 3.0, 0.0]  # 1 only at x = 1: y = 3, else the default
+    assert back.compile().evaluate(x=points)["y"].tolist() == theirs.tolist()
