@@ -213,3 +213,72 @@ def test_a_fis_name_shared_by_an_input_and_an_output_is_refused() -> None:
                                   "if x is t then y = 1\n"), ".fis")
     error = _refused(text.replace("Name='x'", "Name='y'"), "f.fis")
     assert error.code == "FR110" and "'y'" in error.message
+
+
+# --- exports that must read back ----------------------------------------------------------
+
+_DEFAULT_MINUS_INF = ("input x on [0, 1], outside allow:\n    t = ramp(0, 1)\n"
+                      "output y : weighted_average, default -inf\nif x is t then y = 1\n")
+
+
+def test_an_infinite_fcl_default_reads_back_as_fuzzylite_reads_it() -> None:
+    # FuzzyLite's FclImporter parses DEFAULT and RANGE values with Op::toScalar, which takes
+    # "inf" and "-inf"; x = 0 fires no rule (ramp(0, 1) is 0 there), so y is the default.
+    text = dumps(fuzzyrules.loads(_DEFAULT_MINUS_INF), ".fcl")
+    assert "DEFAULT := -inf;" in text
+    back = reads(text, "f.fcl")
+    assert back.outputs[0].default == float("-inf")
+    assert back.compile().evaluate(x=0.0) == {"y": float("-inf")}
+
+
+def test_an_infinite_default_is_refused_where_the_format_cannot_say_it() -> None:
+    # IEC 61131-7 numbers are finite literals; .fis says a default as the middle of a range,
+    # and no range has -inf in its middle.
+    rb = fuzzyrules.loads(_DEFAULT_MINUS_INF)
+    with pytest.raises(fuzzyrules.formats.ExportError, match="-inf"):
+        fuzzyrules.formats.fcl.dumps(rb, extensions=False)
+    with pytest.raises(fuzzyrules.formats.ExportError, match="-inf"):
+        dumps(rb, ".fis")
+
+
+_NOT_X = ("input x on [0, 1]:\n    t = ramp(0, 1)\noutput y : weighted_average, default 0\n"
+          "if {} then y = 1\n")
+
+
+def test_fcl_conditions_carry_no_parentheses_the_left_fold_does_not_need() -> None:
+    # 64 levels of parentheses are the most rule text allows, around 65 nested `and`s; the
+    # FCL reader allows 64 too, so one pair per inner `and` (none around the whole) reads back.
+    condition = "x is t and x is t"
+    for _ in range(64):
+        condition = f"x is t and ({condition})"
+    text = dumps(fuzzyrules.loads(_NOT_X.format(condition)), ".fcl")
+    rule = next(line for line in text.splitlines() if "RULE 1" in line)
+    assert rule.count("(") == 64 and "IF x IS t AND (" in rule
+    reads(text, "f.fcl")
+    left = dumps(fuzzyrules.loads(_NOT_X.format("(x is t and x is t) and x is t")), ".fcl")
+    assert "IF x IS t AND x IS t AND x IS t THEN" in left
+
+
+def test_an_fcl_condition_nested_beyond_the_reader_s_limit_is_refused() -> None:
+    # Each `not` is written NOT ( ... ): two levels; 33 of them are 66 > 64.
+    rb = fuzzyrules.loads(_NOT_X.format("not " * 33 + "x is t"))
+    with pytest.raises(fuzzyrules.formats.ExportError, match="64 levels"):
+        dumps(rb, ".fcl")
+    reads(dumps(fuzzyrules.loads(_NOT_X.format("not " * 32 + "x is t")), ".fcl"), "f.fcl")
+
+
+def test_an_input_singleton_survives_fll_as_fuzzylite_evaluates_it() -> None:
+    fl = pytest.importorskip("fuzzylite")
+    rb = fuzzyrules.loads("input x on [0, 2]:\n    s = singleton(1)\n"
+                          "output y : weighted_average, default 0\nif x is s then y = 3\n")
+    text = dumps(rb, ".fll")
+    assert "Rectangle 1 1" in text
+    back = reads(text, "f.fll")
+    assert back.inputs[0].terms[0].family == "singleton"
+    points = np.array([0.5, 1.0, 1.5])
+    engine = fl.FllImporter().from_string(text)
+    engine.input_variable("x").value = points
+    engine.process()
+    theirs = np.asarray(engine.output_variable("y").value, dtype=float)
+    assert theirs.tolist() == [0.0, 3.0, 0.0]  # 1 only at x = 1: y = 3, else the default
+    assert back.compile().evaluate(x=points)["y"].tolist() == theirs.tolist()
