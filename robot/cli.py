@@ -78,11 +78,12 @@ def _number(low: float = -math.inf, high: float = math.inf, *,
 
 
 def _seed_count(text: str) -> tuple[int, int]:
-    """An argparse type: SEED:COUNT, a seed >= 0 and a count >= 1."""
+    """An argparse type: SEED:COUNT, a seed >= 0 and a count from 1 to MAX_GENERATE."""
     seed, _, count = text.partition(":")
-    if not (seed.isdigit() and count.isdigit() and int(count) >= 1):
+    if not (seed.isdigit() and count.isdigit() and 1 <= int(count) <= MAX_GENERATE):
         raise argparse.ArgumentTypeError(
-            f"expected SEED:COUNT, a seed >= 0 and a count >= 1, found {text!r}")
+            f"expected SEED:COUNT, a seed >= 0 and a count from 1 to {MAX_GENERATE}, "
+            f"found {text!r}")
     return int(seed), int(count)
 
 

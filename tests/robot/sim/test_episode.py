@@ -76,7 +76,10 @@ def test_a_bad_rule_file_is_reported_before_the_episode(tmp_path: Path,
     (["generate", "--seed", "1", "--count", "0", "--out", "x"], 2,
      "argument --count: expected an integer >= 1, found 0"),
     (["bench", "--generate", "3:0", "--planner", "mdp", "--out", "x"], 2,
-     "argument --generate: expected SEED:COUNT, a seed >= 0 and a count >= 1, found '3:0'"),
+     "argument --generate: expected SEED:COUNT, a seed >= 0 and a count from 1 to 10000, "
+     "found '3:0'"),
+    (["bench", "--generate", "3:10001", "--planner", "mdp", "--out", "x"], 2,
+     "a count from 1 to 10000, found '3:10001'"),
     (["bench", "--generate=-1:3", "--planner", "mdp", "--out", "x"], 2,
      "found '-1:3'"),
 ])
