@@ -13,7 +13,7 @@ from ..language.arithmetic import did_you_mean
 from ..loading import load
 from ..plot import DEFAULT_RESOLUTION, write_plots
 from ..rule_base import RuleBase
-from .common import EXIT_OK, UsageError
+from .common import EXIT_OK, FileError, UsageError
 
 __all__ = ["register"]
 
@@ -54,7 +54,7 @@ def _plot(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     except OSError as exc:
-        raise UsageError(f"cannot write into {args.out}: {exc.strerror}") from None
+        raise FileError(args.out, f"cannot write into it: {exc.strerror}") from None
     for path in written:
         print(f"wrote {path}", file=args.stderr)
     return EXIT_OK

@@ -192,3 +192,11 @@ def test_the_plot_modules_import_without_matplotlib() -> None:
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                             check=True)
     assert result.stdout.strip() == "[]"
+
+
+def test_an_out_folder_that_cannot_be_made_is_a_bad_input_not_a_usage_error(
+        tmp_path: Path) -> None:
+    taken = tmp_path / "taken"
+    taken.write_text("a file, not a folder")
+    code, _, err = run_cli("plot", str(RULEBASES / "reward.rules"), "--out", str(taken))
+    assert (code, err) == (1, f"{taken}: error: cannot write into it: File exists\n")
