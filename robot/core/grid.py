@@ -15,6 +15,8 @@ from itertools import pairwise
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .arrays import FloatArray
+
 __all__ = ["CLASSES", "SHAPE", "CellBounds", "ViewGrid", "cell_bounds"]
 
 CLASSES = ("obstacle", "danger", "free", "target")
@@ -31,7 +33,7 @@ class ViewGrid:
     For every cell the four fractions are non-negative and sum to one.
     """
 
-    probabilities: np.ndarray
+    probabilities: FloatArray
 
     def __post_init__(self) -> None:
         p = np.array(self.probabilities, dtype=np.float64)
@@ -75,24 +77,24 @@ class ViewGrid:
         return cls(p)
 
     @property
-    def obstacle(self) -> np.ndarray:
+    def obstacle(self) -> FloatArray:
         """Obstacle fraction per cell, shape (5, 5)."""
-        return self.probabilities[0]
+        return np.asarray(self.probabilities[0], dtype=np.float64)
 
     @property
-    def danger(self) -> np.ndarray:
+    def danger(self) -> FloatArray:
         """Danger fraction per cell, shape (5, 5)."""
-        return self.probabilities[1]
+        return np.asarray(self.probabilities[1], dtype=np.float64)
 
     @property
-    def free(self) -> np.ndarray:
+    def free(self) -> FloatArray:
         """Free-space fraction per cell, shape (5, 5)."""
-        return self.probabilities[2]
+        return np.asarray(self.probabilities[2], dtype=np.float64)
 
     @property
-    def target(self) -> np.ndarray:
+    def target(self) -> FloatArray:
         """Target fraction per cell, shape (5, 5)."""
-        return self.probabilities[3]
+        return np.asarray(self.probabilities[3], dtype=np.float64)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, ViewGrid):

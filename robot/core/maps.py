@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from robot.core.arrays import BoolArray, FloatArray
 from robot.core.nao import NAO
 from robot.core.scenario import Scenario
 
@@ -48,8 +49,8 @@ class GridMap:
     resolution: float
     origin: tuple[float, float]
     """World (x, y) of the centre of cell [0, 0], the cell in the arena's (-x, -y) corner."""
-    blocked: np.ndarray
-    danger: np.ndarray
+    blocked: BoolArray
+    danger: BoolArray
 
     def index(self, x: float, y: float) -> tuple[int, int]:
         """(row, col) of the cell containing (x, y), clipped to the grid."""
@@ -64,7 +65,7 @@ class GridMap:
 
 @dataclass(frozen=True)
 class OraclePath:
-    points: np.ndarray
+    points: FloatArray
     """(N, 2) waypoints from the start to the first point inside the goal radius."""
     length_m: float
     danger_length_m: float
@@ -114,8 +115,8 @@ def _search(grid: GridMap, scenario: Scenario, danger_cost: float) -> list[tuple
     return [(i // stride - 1, i % stride - 1) for i in came]
 
 
-def _astar(start: int, stride: int, free_mask: np.ndarray, half_cost: np.ndarray,
-           heuristic: np.ndarray, goal_mask: np.ndarray) -> list[int] | None:
+def _astar(start: int, stride: int, free_mask: BoolArray, half_cost: FloatArray,
+           heuristic: FloatArray, goal_mask: BoolArray) -> list[int] | None:
     """Plain A* over flat indices of a padded grid; the cell sequence or None."""
     free, cost, h, goal = (free_mask.tolist(), half_cost.tolist(), heuristic.tolist(),
                            goal_mask.tolist())

@@ -19,6 +19,8 @@ from typing import Any, NoReturn
 import numpy as np
 import yaml
 
+from .arrays import BoolArray, FloatArray
+
 __all__ = [
     "BoxObstacle",
     "CylinderObstacle",
@@ -46,7 +48,7 @@ MAX_ARENA_AREA = 400.0
 (about 170 MB while it is built; a 100 m square would need 4 GB)."""
 DEFAULT_GOAL_RADIUS = 0.2  # the authors stop within 0.2 m of the goal (NOTES.md section 4)
 
-ArrayLike = float | np.ndarray
+ArrayLike = float | FloatArray
 
 
 class ScenarioError(ValueError):
@@ -73,7 +75,7 @@ class Goal:
 
 
 def _local(center: tuple[float, float], yaw: float, x: ArrayLike,
-           y: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+           y: ArrayLike) -> tuple[FloatArray, FloatArray]:
     """Coordinates of (x, y) in a shape's frame (translated to its centre, turned by -yaw)."""
     dx, dy = np.asarray(x) - center[0], np.asarray(y) - center[1]
     c, s = math.cos(yaw), math.sin(yaw)
@@ -81,15 +83,17 @@ def _local(center: tuple[float, float], yaw: float, x: ArrayLike,
 
 
 def _box_distance(center: tuple[float, float], half: tuple[float, float], yaw: float,
-                  x: ArrayLike, y: ArrayLike) -> np.ndarray:
+                  x: ArrayLike, y: ArrayLike) -> FloatArray:
     lx, ly = _local(center, yaw, x, y)
     qx, qy = np.abs(lx) - half[0], np.abs(ly) - half[1]
     outside = np.hypot(np.maximum(qx, 0.0), np.maximum(qy, 0.0))
-    return outside + np.minimum(np.maximum(qx, qy), 0.0)
+    # typed: numpy 1.26's stubs give Any
+    distance: FloatArray = outside + np.minimum(np.maximum(qx, qy), 0.0)
+    return distance
 
 
 def _disc_distance(center: tuple[float, float], radius: float, x: ArrayLike,
-                   y: ArrayLike) -> np.ndarray:
+                   y: ArrayLike) -> FloatArray:
     return np.hypot(np.asarray(x) - center[0], np.asarray(y) - center[1]) - radius
 
 
@@ -99,7 +103,7 @@ class BoxObstacle:
     size: tuple[float, float, float]
     yaw: float = 0.0
 
-    def signed_distance(self, x: ArrayLike, y: ArrayLike) -> np.ndarray:
+    def signed_distance(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
         """Distance from (x, y) to the footprint, negative inside."""
         return _box_distance(self.center, (self.size[0] / 2, self.size[1] / 2), self.yaw, x, y)
 
@@ -110,7 +114,7 @@ class CylinderObstacle:
     radius: float
     height: float
 
-    def signed_distance(self, x: ArrayLike, y: ArrayLike) -> np.ndarray:
+    def signed_distance(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
         return _disc_distance(self.center, self.radius, x, y)
 
 
@@ -120,7 +124,7 @@ class DangerBox:
     size: tuple[float, float]
     yaw: float = 0.0
 
-    def signed_distance(self, x: ArrayLike, y: ArrayLike) -> np.ndarray:
+    def signed_distance(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
         return _box_distance(self.center, (self.size[0] / 2, self.size[1] / 2), self.yaw, x, y)
 
     def segment_span(self, a: tuple[float, float],
@@ -144,7 +148,7 @@ class DangerDisc:
     center: tuple[float, float]
     radius: float
 
-    def signed_distance(self, x: ArrayLike, y: ArrayLike) -> np.ndarray:
+    def signed_distance(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
         return _disc_distance(self.center, self.radius, x, y)
 
     def segment_span(self, a: tuple[float, float],
@@ -193,27 +197,30 @@ class Scenario:
     limits: Limits = Limits()
     source: str = field(default="<dict>", compare=False)
 
-    def in_arena(self, x: ArrayLike, y: ArrayLike, margin: float = 0.0) -> np.ndarray:
+    def in_arena(self, x: ArrayLike, y: ArrayLike, margin: float = 0.0) -> BoolArray:
         """True where (x, y) lies at least ``margin`` inside the border walls."""
         return self.wall_distance(x, y) >= margin
 
-    def wall_distance(self, x: ArrayLike, y: ArrayLike) -> np.ndarray:
+    def wall_distance(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
         """Distance to the nearest wall face, negative outside the arena."""
         w, h = self.arena_size
-        return np.minimum(w / 2 - np.abs(np.asarray(x)), h / 2 - np.abs(np.asarray(y)))
+        # typed: numpy 1.26's stubs give Any
+        distance: FloatArray = np.minimum(w / 2 - np.abs(np.asarray(x)),
+                                          h / 2 - np.abs(np.asarray(y)))
+        return distance
 
-    def obstacle_distance(self, x: ArrayLike, y: ArrayLike) -> np.ndarray:
+    def obstacle_distance(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
         """Distance from (x, y) to the nearest obstacle or wall, negative inside one."""
         d = self.wall_distance(x, y)
         for obstacle in self.obstacles:
             d = np.minimum(d, obstacle.signed_distance(x, y))
         return d
 
-    def in_obstacle(self, x: ArrayLike, y: ArrayLike, margin: float = 0.0) -> np.ndarray:
+    def in_obstacle(self, x: ArrayLike, y: ArrayLike, margin: float = 0.0) -> BoolArray:
         """True where a disc of radius ``margin`` at (x, y) overlaps an obstacle or wall."""
         return self.obstacle_distance(x, y) < margin
 
-    def on_danger(self, x: ArrayLike, y: ArrayLike) -> np.ndarray:
+    def on_danger(self, x: ArrayLike, y: ArrayLike) -> BoolArray:
         """True where (x, y) lies on a danger patch (borders included)."""
         inside = np.zeros(np.broadcast(np.asarray(x), np.asarray(y)).shape, dtype=bool)
         for patch in self.danger:

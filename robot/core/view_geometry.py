@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .arrays import FloatArray
 from .grid import SHAPE, cell_bounds
 from .nao import CameraSpec
 from .scenario import Pose
@@ -26,7 +27,7 @@ class Footprint:
     ``corners`` rows: top-left, top-right, bottom-right, bottom-left of the image.
     """
 
-    corners: np.ndarray
+    corners: FloatArray
     near_m: float
     far_m: float
     near_width_m: float
@@ -34,7 +35,7 @@ class Footprint:
 
 
 def camera_axes(spec: CameraSpec,
-                pose: Pose) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+                pose: Pose) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """Eye position, forward, right and up unit vectors of the camera in the world."""
     fwd, up_m = spec.mount()
     cy, sy = math.cos(pose.yaw), math.sin(pose.yaw)
@@ -46,7 +47,7 @@ def camera_axes(spec: CameraSpec,
     return eye, forward, right, up
 
 
-def camera_pose(spec: CameraSpec, pose: Pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def camera_pose(spec: CameraSpec, pose: Pose) -> tuple[FloatArray, FloatArray, FloatArray]:
     """(eye, target, up) of the camera of a robot at ``pose``; target is 1 m along the axis."""
     eye, forward, _, up = camera_axes(spec, pose)
     return eye, eye + forward, up
@@ -70,7 +71,7 @@ def ground_footprint(spec: CameraSpec) -> Footprint:
                      far_width_m=float(pts[0, 1] - pts[1, 1]))
 
 
-def cell_ground_points(spec: CameraSpec | None = None) -> np.ndarray:
+def cell_ground_points(spec: CameraSpec | None = None) -> FloatArray:
     """(5, 5, 2) floor points (forward, left) in metres, robot frame, of each cell's centre."""
     spec = spec or CameraSpec()
     bounds = cell_bounds(spec.width, spec.height)

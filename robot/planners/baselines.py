@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..core.arrays import FloatArray
 from ..core.maps import DANGER_COST, UnreachableError, oracle_path
 from ..core.motion import STEP, Move
 from ..core.nao import NAO
@@ -33,7 +34,7 @@ class AStarOracle:
     lookahead: float = 0.15
     step: float = STEP
     name: str = "astar-oracle"
-    path: np.ndarray = field(init=False, repr=False)
+    path: FloatArray = field(init=False, repr=False)
     _progress: int = 0
 
     def __post_init__(self) -> None:
@@ -61,7 +62,7 @@ class AStarOracle:
         return Move.towards(bearing, min(self.step, distance))
 
 
-def _resample(points: np.ndarray, spacing: float) -> np.ndarray:
+def _resample(points: FloatArray, spacing: float) -> FloatArray:
     """The polyline through ``points`` with a point every ``spacing`` metres."""
     out = [points[0]]
     for a, b in itertools.pairwise(points):

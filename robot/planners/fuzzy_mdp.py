@@ -16,6 +16,7 @@ import numpy as np
 
 import fuzzyrules
 
+from ..core.arrays import BoolArray, FloatArray
 from ..core.grid import SHAPE, ViewGrid
 from ..core.motion import STEP, Move
 from ..rulebases import Interface
@@ -33,7 +34,7 @@ from .memory import ObstacleMemory
 __all__ = ["FuzzyMDP", "heading_cells", "normalise"]
 
 
-def heading_cells(heading: fuzzyrules.Engine) -> np.ndarray:
+def heading_cells(heading: fuzzyrules.Engine) -> BoolArray:
     """A (5, 5) mask of the cells the heading rules look at (Table 4's neighbourhood)."""
     mentioned = {p.variable for r in heading.rule_base.rules
                  for p in fuzzyrules.model.propositions(r.antecedent)}
@@ -44,7 +45,7 @@ def heading_cells(heading: fuzzyrules.Engine) -> np.ndarray:
     return mask
 
 
-def normalise(values: np.ndarray, mask: np.ndarray) -> np.ndarray:
+def normalise(values: FloatArray, mask: BoolArray) -> FloatArray:
     """Eq. 37 over the masked cells: (V - min) / (max - min), 0 outside the mask.
 
     A flat neighbourhood gives every masked cell 1, so every heading rule fires equally.
@@ -101,9 +102,9 @@ class FuzzyMDP:
     patience: int | None = 12
     relief: float = 0.3
     name: str = "fuzzy-mdp"
-    mask: np.ndarray = field(init=False, repr=False)
+    mask: BoolArray = field(init=False, repr=False)
     _target_reward: float = field(init=False, repr=False)
-    _angles: np.ndarray | None = field(init=False, repr=False)
+    _angles: FloatArray | None = field(init=False, repr=False)
     _best: float = field(default=float("inf"), init=False, repr=False)
     _stalled: int = field(default=0, init=False, repr=False)
     _relaxed_at: float | None = field(default=None, init=False, repr=False)
@@ -144,13 +145,13 @@ class FuzzyMDP:
                 and self._stalled >= self.patience:
             self._relaxed_at = distance
 
-    def rewards(self, grid: ViewGrid) -> np.ndarray:
+    def rewards(self, grid: ViewGrid) -> FloatArray:
         """Table 5's reward of every cell, (5, 5)."""
         out = self.reward.evaluate(obstacle=grid.obstacle, danger=grid.danger,
                                    free=grid.free, target=grid.target)["reward"]
         return np.asarray(out, dtype=float)
 
-    def reward_map(self, observation: Observation) -> np.ndarray:
+    def reward_map(self, observation: Observation) -> FloatArray:
         """The cell rewards, with the sub-target's bonus when the target is out of view."""
         grid = observation.grid
         if self.relaxed:
@@ -166,7 +167,7 @@ class FuzzyMDP:
                 rewards[cell] += self.subtarget_bonus
         return rewards
 
-    def _subtarget(self, rewards: np.ndarray, cell: tuple[int, int]) -> tuple[int, int]:
+    def _subtarget(self, rewards: FloatArray, cell: tuple[int, int]) -> tuple[int, int]:
         """The border cell towards the goal, or its nearest neighbour along the border with
         free ground, else with danger; never an obstacle when anything else is near."""
         border = border_cells()
@@ -212,14 +213,14 @@ class FuzzyMDP:
         _, col = _next_cell(phi)
         return bool(grid.obstacle[3:, max(col - 1, 0):col + 2].max() > self.step_limit)
 
-    def _between_modes(self, normalised: np.ndarray, phi: float) -> bool:
+    def _between_modes(self, normalised: FloatArray, phi: float) -> bool:
         """Whether ``phi`` steps into a poor cell while both sides offer good ones."""
         left = normalised[:, :2][self.mask[:, :2]]
         right = normalised[:, 3:][self.mask[:, 3:]]
         good = min(left.max(initial=0.0), right.max(initial=0.0))
         return bool(normalised[_next_cell(phi)] < 0.5 <= good)
 
-    def _stronger_side(self, normalised: np.ndarray, bearing: float, phi: float) -> float:
+    def _stronger_side(self, normalised: FloatArray, bearing: float, phi: float) -> float:
         """Eq. 39 over the stronger side only, when averaging both sides points at a poor cell.
 
         Two equally good openings left and right average to "straight ahead", into whatever

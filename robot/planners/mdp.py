@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..core.arrays import FloatArray
 from ..core.motion import STEP, Move
 from .base import Observation, goal_bearing, subtarget_cell, target_visible
 from .mdp_core import ValueIteration
@@ -29,9 +30,10 @@ class LinearReward:
     danger: float = 0.0
     obstacle: float = -5.0
 
-    def __call__(self, probabilities: np.ndarray, with_target: bool) -> np.ndarray:
+    def __call__(self, probabilities: FloatArray, with_target: bool) -> FloatArray:
         obstacle, danger, free, target = probabilities
-        r = self.free * free + self.danger * danger + self.obstacle * obstacle
+        # typed: numpy 1.26's stubs give Any (unpacking an array)
+        r: FloatArray = self.free * free + self.danger * danger + self.obstacle * obstacle
         return r + self.target * target if with_target else r
 
 
@@ -52,7 +54,7 @@ class MDPPlanner:
     def reset(self) -> None:
         self._last_side = 0
 
-    def reward_map(self, observation: Observation) -> np.ndarray:
+    def reward_map(self, observation: Observation) -> FloatArray:
         grid = observation.grid
         visible = target_visible(grid, self.target_threshold)
         rewards = self.weights(grid.probabilities, visible)

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..core.arrays import FloatArray, IndexArray
 from ..core.grid import SHAPE
 
 __all__ = ["ACTIONS", "TRANSITIONS", "ValueIteration", "policy_evaluation", "transition_matrices"]
@@ -21,7 +22,7 @@ _COMPASS = ACTIONS[1:]  # clockwise from forward, 45 degrees apart
 
 
 def transition_matrices(shape: tuple[int, int] = SHAPE, p_intended: float = 0.2,
-                        p_45: float = 0.2, p_90: float = 0.2) -> np.ndarray:
+                        p_45: float = 0.2, p_90: float = 0.2) -> FloatArray:
     """T[a, s, s']: (actions, cells, cells), each row summing to one."""
     rows, cols = shape
     n = rows * cols
@@ -59,7 +60,7 @@ class ValueIteration:
     tolerance: float = 0.0
     cap: float | None = 1.0
 
-    def run(self, reward: np.ndarray, transitions: np.ndarray = TRANSITIONS) -> np.ndarray:
+    def run(self, reward: FloatArray, transitions: FloatArray = TRANSITIONS) -> FloatArray:
         """The value of every cell, shaped like ``reward``."""
         r = np.asarray(reward, dtype=float).reshape(-1)
         actions, n, _ = transitions.shape
@@ -80,13 +81,15 @@ class ValueIteration:
             v, backup = backup, v
         return v.reshape(reward.shape)
 
-    def policy(self, values: np.ndarray, transitions: np.ndarray = TRANSITIONS) -> np.ndarray:
+    def policy(self, values: FloatArray, transitions: FloatArray = TRANSITIONS) -> IndexArray:
         """The greedy action of every cell (eq. 34)."""
-        return (transitions @ values.reshape(-1)).argmax(axis=0).reshape(values.shape)
+        # typed: numpy 1.26's stubs give Any
+        best: IndexArray = (transitions @ values.reshape(-1)).argmax(axis=0)
+        return best.reshape(values.shape)
 
 
-def policy_evaluation(reward: np.ndarray, policy: np.ndarray, gamma: float,
-                      transitions: np.ndarray = TRANSITIONS) -> np.ndarray:
+def policy_evaluation(reward: FloatArray, policy: IndexArray, gamma: float,
+                      transitions: FloatArray = TRANSITIONS) -> FloatArray:
     """V of a fixed policy by a direct linear solve of the Bellman equation (eq. 32)."""
     r = reward.reshape(-1)
     p = transitions[policy.reshape(-1), np.arange(r.size)]

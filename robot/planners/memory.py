@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..core.arrays import FloatArray
 from ..core.grid import ViewGrid
 from ..core.motion import Move
 from ..core.nao import NAO
@@ -27,8 +28,8 @@ class ObstacleMemory:
     frames: int = 8  # decisions remembered
     threshold: float = 0.5  # obstacle fraction that puts a cell's points in memory
     clearance: float = NAO.radius + 0.02
-    _points: deque[np.ndarray] = field(default_factory=deque, repr=False)
-    _centres: np.ndarray = field(default_factory=cell_ground_points, repr=False)
+    _points: deque[FloatArray] = field(default_factory=deque, repr=False)
+    _centres: FloatArray = field(default_factory=cell_ground_points, repr=False)
 
     def reset(self) -> None:
         self._points.clear()

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..core.arrays import FloatArray
 from ..core.motion import STEP, Move
 from ..core.view_geometry import cell_ground_points
 from .base import Observation
@@ -30,13 +31,13 @@ class PotentialField:
     rectifier: float = 1.0  # added to |r_goal|^3 (eq. 24)
     max_turn: float = 0.3  # rad per step, as the authors' mphi
     step: float = STEP
-    cells: np.ndarray = field(default_factory=cell_ground_points, repr=False)
+    cells: FloatArray = field(default_factory=cell_ground_points, repr=False)
     name: str = "potential-field"
 
     def reset(self) -> None:
         """Stateless."""
 
-    def force(self, observation: Observation) -> np.ndarray:
+    def force(self, observation: Observation) -> FloatArray:
         """The total force (forward, left) in the robot frame."""
         o = observation
         dx, dy = o.goal_x - o.x, o.goal_y - o.y

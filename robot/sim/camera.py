@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 
+from ..core.arrays import ByteArray, FloatArray
 from ..core.nao import CameraSpec
 from ..core.scenario import Pose
 from ..core.view_geometry import camera_axes
@@ -37,7 +38,7 @@ def projection_matrix(spec: CameraSpec) -> tuple[float, ...]:
     return tuple(float(v) for v in m.T.ravel())
 
 
-def add_image_noise(rgb: np.ndarray, sigma: float, rng: np.random.Generator) -> np.ndarray:
+def add_image_noise(rgb: ByteArray, sigma: float, rng: np.random.Generator) -> ByteArray:
     """Zero-mean Gaussian pixel noise of ``sigma`` intensity levels, rounded and clipped."""
     if sigma <= 0:
         return rgb
@@ -45,7 +46,7 @@ def add_image_noise(rgb: np.ndarray, sigma: float, rng: np.random.Generator) -> 
     return np.clip(np.rint(noisy), 0, 255).astype(np.uint8)
 
 
-def add_salt_and_pepper(rgb: np.ndarray, fraction: float, rng: np.random.Generator) -> np.ndarray:
+def add_salt_and_pepper(rgb: ByteArray, fraction: float, rng: np.random.Generator) -> ByteArray:
     """Set about ``fraction`` of the pixels to black or white (equally likely), at random."""
     if fraction <= 0:
         return rgb
@@ -55,8 +56,10 @@ def add_salt_and_pepper(rgb: np.ndarray, fraction: float, rng: np.random.Generat
     return out
 
 
-def dim(rgb: np.ndarray, brightness: float) -> np.ndarray:
+def dim(rgb: ByteArray, brightness: float) -> ByteArray:
     """The frame under ``brightness`` times the light: colours scaled, rounded and clipped."""
     if brightness == 1:
         return rgb
-    return np.clip(np.rint(rgb * brightness), 0, 255).astype(np.uint8)
+    # typed: numpy 1.26's stubs give Any
+    scaled: FloatArray = np.rint(rgb * brightness)
+    return np.clip(scaled, 0, 255).astype(np.uint8)

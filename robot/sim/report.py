@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.arrays import ByteArray, FloatArray
 from ..core.grid import cell_bounds
 from ..core.scenario import BoxObstacle, CylinderObstacle, DangerBox, DangerDisc
 from ..vision import UNKNOWN
@@ -99,12 +100,13 @@ def write_path_png(result: EpisodeResult, out: Path) -> Path:
     return path
 
 
-def _grid_panel(labels: np.ndarray, fractions: np.ndarray, size: tuple[int, int]) -> np.ndarray:
+def _grid_panel(labels: ByteArray, fractions: FloatArray, size: tuple[int, int]) -> ByteArray:
     """The segmented image with the 5x5 cells drawn and each cell's dominant class."""
     import cv2
 
-    panel = cv2.resize(_LABEL_BGR[np.minimum(labels, UNKNOWN)], size,
-                       interpolation=cv2.INTER_NEAREST)
+    # typed here: numpy's stubs make the palette lookup Any, and so cv2.resize's overloads
+    panel: ByteArray = cv2.resize(_LABEL_BGR[np.minimum(labels, UNKNOWN)], size,
+                                  interpolation=cv2.INTER_NEAREST)
     bounds = cell_bounds(labels.shape[1], labels.shape[0])
     sx, sy = size[0] / labels.shape[1], size[1] / labels.shape[0]
     for (c0, _) in bounds.cols[1:]:

@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from ..core.arrays import FloatArray
 from ..core.maps import UnreachableError, oracle_path
 from ..core.nao import CameraSpec
 from ..core.scenario import Pose, Scenario
@@ -53,7 +54,7 @@ class EpisodeResult:
     steps: list[StepRecord]
     reached: bool
     stop_reason: str
-    oracle: np.ndarray | None
+    oracle: FloatArray | None
     metrics: dict[str, Any]
 
 

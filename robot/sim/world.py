@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from ..core.angles import wrap_angle
+from ..core.arrays import ByteArray
 from ..core.nao import NAO, CameraSpec
 from ..core.scenario import BoxObstacle, Danger, DangerBox, Obstacle, Pose, Scenario
 from .camera import projection_matrix, view_matrix
@@ -231,7 +232,7 @@ class World:
             self._p.changeVisualShape(self._robot, link, rgbaColor=_rgba(rgb, alpha),
                                 physicsClientId=self._cid)
 
-    def render(self, pose: Pose | None = None, hide_robot: bool = True) -> np.ndarray:
+    def render(self, pose: Pose | None = None, hide_robot: bool = True) -> ByteArray:
         """The bottom camera's (H, W, 3) uint8 RGB frame, robot at ``pose`` (or where it is).
 
         Tiny renderer, ambient light only (no diffuse, specular or shadow), so every face
