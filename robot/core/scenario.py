@@ -435,14 +435,18 @@ class _Loader(yaml.SafeLoader):
         super().__init__(stream)
         self._depth = 0
 
-    def compose_node(self, parent: yaml.Node | None, index: object) -> yaml.Node | None:
+    def compose_node(self, parent: yaml.Node | None,
+                     index: int | yaml.Node | None) -> yaml.Node | None:
         self._depth += 1
         try:
             if self._depth > MAX_DEPTH:
+                # types-PyYAML leaves Parser.peek_event unannotated
                 raise yaml.composer.ComposerError(
                     None, None, f"nested more than {MAX_DEPTH} levels deep",
-                    self.peek_event().start_mark)
-            return super().compose_node(parent, index)  # type: ignore[no-any-return]
+                    self.peek_event().start_mark)  # type: ignore[no-untyped-call]
+            # types-PyYAML says int: PyYAML also passes None (the root, a key) and a key node
+            # (that key's value)
+            return super().compose_node(parent, index)  # type: ignore[arg-type]
         finally:
             self._depth -= 1
 
@@ -457,14 +461,14 @@ class _Loader(yaml.SafeLoader):
                         None, None, f"duplicate key {key!r} (first on line {first[key]})",
                         key_node.start_mark)
                 first[key] = key_node.start_mark.line + 1
-        return super().construct_mapping(node, deep)  # type: ignore[no-any-return]
+        return super().construct_mapping(node, deep)
 
     def construct_yaml_int(self, node: yaml.ScalarNode) -> int:
         if len(node.value) > MAX_NUMBER_CHARS:
             raise yaml.constructor.ConstructorError(
                 None, None, f"a number of {len(node.value)} characters (at most "
                             f"{MAX_NUMBER_CHARS})", node.start_mark)
-        return super().construct_yaml_int(node)  # type: ignore[no-any-return]
+        return super().construct_yaml_int(node)
 
 
 _Loader.add_constructor("tag:yaml.org,2002:int", _Loader.construct_yaml_int)
