@@ -8,7 +8,7 @@ import difflib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeGuard
 
 import numpy as np
 import yaml
@@ -31,14 +31,14 @@ class VisionError(ValueError):
     """A frame, image or vision setting that the pipeline cannot use."""
 
 
-def is_int(value: object) -> bool:
+def is_int(value: object) -> TypeGuard[int | np.integer[Any]]:
     """An integer, numpy's included, but not a bool."""
     return isinstance(value, int | np.integer) and not isinstance(value, bool)
 
 
-def is_odd(value: object) -> bool:
+def is_odd(value: object) -> TypeGuard[int | np.integer[Any]]:
     """An odd integer >= 1 (a kernel or window side)."""
-    return is_int(value) and value >= 1 and value % 2 == 1
+    return is_int(value) and bool(value >= 1 and value % 2 == 1)
 
 
 @dataclass(frozen=True)
@@ -70,7 +70,8 @@ class Prototype:
     @property
     def point(self) -> tuple[int, int, int]:
         """The prototype's position after the outward offset."""
-        return tuple(c + self.offset if c > 127 else c - self.offset for c in self.rgb)
+        r, g, b = (c + self.offset if c > 127 else c - self.offset for c in self.rgb)
+        return r, g, b
 
 
 _SETTINGS = (  # VisionConfig field, its key in vision.yaml, a valid value, the check

@@ -13,10 +13,13 @@ from __future__ import annotations
 import functools
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, TypeVar
 
 import cv2
 import numpy as np
+from numpy.typing import NDArray
 
+from robot.core.arrays import ByteArray
 from robot.core.grid import CLASSES, SHAPE, CellBounds, ViewGrid, cell_bounds
 from robot.vision.config import (
     AUTHORS_WIDTH,
@@ -32,19 +35,30 @@ from robot.vision.config import (
     load_vision_config,
 )
 
+if TYPE_CHECKING:
+    from cv2.typing import MatLike
+
 __all__ = [
     "AUTHORS_WIDTH", "DECODERS", "LABELS", "UNKNOWN", "CellBounds", "Prototype", "VisionConfig",
     "VisionError", "VisionPipeline", "VisionStages", "cell_bounds", "dilate", "load_vision_config",
     "low_pass", "mode_filter", "rgb_to_yuyv", "segment", "shrink", "view_grid", "yuyv_to_rgb",
 ]
 
+_Scalar = TypeVar("_Scalar", bound=np.generic)
 
-def _frozen(array: np.ndarray) -> np.ndarray:
+
+def _frozen(array: NDArray[_Scalar]) -> NDArray[_Scalar]:
     array.setflags(write=False)
     return array
 
 
-def _affine(matrix: list[list[float]], offset: list[float]) -> np.ndarray:
+def _bytes(image: MatLike) -> ByteArray:
+    """An OpenCV result as the uint8 array it is here: the stubs type every result as any
+    numeric Mat, and ``np.asarray`` of a uint8 array returns that very array."""
+    return np.asarray(image, dtype=np.uint8)
+
+
+def _affine(matrix: list[list[float]], offset: list[float]) -> NDArray[np.float32]:
     """A 3x4 float32 matrix [M | offset] for cv2.transform."""
     return _frozen(np.hstack([np.array(matrix), np.array(offset)[:, None]]).astype(np.float32))
 
@@ -61,7 +75,7 @@ _BT601_ENCODE = _affine([[65.481 / 255, 128.553 / 255, 24.966 / 255],
 # ---------------------------------------------------------------- input checks
 
 
-def _check_image(image: object, channels: int, what: str) -> np.ndarray:
+def _check_image(image: object, channels: int, what: str) -> ByteArray:
     """Return ``image`` if it is a non-empty uint8 (H, W[, channels]) array, else raise."""
     layout = "(H, W)" if channels == 1 else f"(H, W, {channels})"
     if not isinstance(image, np.ndarray):
@@ -76,18 +90,18 @@ def _check_image(image: object, channels: int, what: str) -> np.ndarray:
     return image
 
 
-def _check_frame(frame: object) -> np.ndarray:
+def _check_frame(frame: object) -> ByteArray:
     return _check_even_width(_check_image(frame, 2, "a YUYV frame"))
 
 
-def _check_even_width(image: np.ndarray) -> np.ndarray:
+def _check_even_width(image: ByteArray) -> ByteArray:
     if image.shape[1] % 2:
         raise VisionError("YUYV needs an even width (one U, V pair per two pixels), "
                           f"got width {image.shape[1]}")
     return image
 
 
-def _check_labels(labels: object) -> np.ndarray:
+def _check_labels(labels: object) -> ByteArray:
     labels = _check_image(labels, 1, "a label image")
     if int(labels.max()) > UNKNOWN:
         raise VisionError(f"expected labels 0..{UNKNOWN}, found {int(labels.max())}")
@@ -103,7 +117,7 @@ def _check_odd(value: object, name: str) -> int:
 # ---------------------------------------------------------------- colour (§2.1, eq. 1)
 
 
-def yuyv_to_rgb(frame: np.ndarray, method: str = "paper") -> np.ndarray:
+def yuyv_to_rgb(frame: ByteArray, method: str = "paper") -> ByteArray:
     """Decode a YUYV (YUV422) uint8 frame (H, W, 2) to RGB (H, W, 3) uint8.
 
     ``"paper"`` applies eq. 1 (analog YUV, U and V centred at 128); ``"bt601"`` is OpenCV's
@@ -111,16 +125,16 @@ def yuyv_to_rgb(frame: np.ndarray, method: str = "paper") -> np.ndarray:
     """
     frame = _check_frame(frame)
     if method == "bt601":
-        return cv2.cvtColor(frame, cv2.COLOR_YUV2RGB_YUYV)
+        return _bytes(cv2.cvtColor(frame, cv2.COLOR_YUV2RGB_YUYV))
     if method != "paper":
         raise VisionError(f"unknown decoder {method!r}, expected one of {', '.join(DECODERS)}")
     h, w = frame.shape[:2]
     chroma = cv2.extractChannel(frame, 1).reshape(h, w // 2, 2)  # one U, V per pixel pair
     chroma = cv2.resize(chroma, (w, h), interpolation=cv2.INTER_NEAREST)
-    return cv2.transform(cv2.merge([cv2.extractChannel(frame, 0), chroma]), _PAPER_DECODE)
+    return _bytes(cv2.transform(cv2.merge([cv2.extractChannel(frame, 0), chroma]), _PAPER_DECODE))
 
 
-def rgb_to_yuyv(rgb: np.ndarray, method: str = "bt601") -> np.ndarray:
+def rgb_to_yuyv(rgb: ByteArray, method: str = "bt601") -> ByteArray:
     """Encode RGB (H, W, 3) uint8 as a YUYV frame (H, W, 2), chroma averaged per pixel pair.
 
     ``"bt601"`` is the inverse of OpenCV's YUYV decoder (what a digital camera delivers);
@@ -142,7 +156,7 @@ def rgb_to_yuyv(rgb: np.ndarray, method: str = "bt601") -> np.ndarray:
     return frame
 
 
-def shrink(frame: np.ndarray, width: int) -> np.ndarray:
+def shrink(frame: ByteArray, width: int) -> ByteArray:
     """Area-average a YUYV frame down to ``width`` pixels wide (aspect kept), still as YUYV.
 
     Decoding is affine, so averaging before it equals averaging the decoded RGB (up to
@@ -155,7 +169,7 @@ def shrink(frame: np.ndarray, width: int) -> np.ndarray:
     if w <= width:
         return frame
     size = (width, max(1, (2 * h * width + w) // (2 * w)))
-    luma = _area_resize(cv2.extractChannel(frame, 0), size)
+    luma = _area_resize(_bytes(cv2.extractChannel(frame, 0)), size)
     pairs = _area_resize(np.ascontiguousarray(frame).reshape(h, w // 2, 4), (width // 2, size[1]))
     out = np.empty((size[1], width, 2), np.uint8)
     out[:, :, 0] = luma
@@ -163,21 +177,21 @@ def shrink(frame: np.ndarray, width: int) -> np.ndarray:
     return out
 
 
-def _area_resize(image: np.ndarray, size: tuple[int, int]) -> np.ndarray:
+def _area_resize(image: ByteArray, size: tuple[int, int]) -> ByteArray:
     """Exact 2x2 means while they fit (fast), then OpenCV's area interpolation."""
     while (image.shape[1] >= 2 * size[0] and image.shape[0] >= 2 * size[1]
            and image.shape[1] % 2 == 0 and image.shape[0] % 2 == 0):
         half = (image.shape[1] // 2, image.shape[0] // 2)
-        image = cv2.resize(image, half, interpolation=cv2.INTER_LINEAR)
+        image = _bytes(cv2.resize(image, half, interpolation=cv2.INTER_LINEAR))
     if (image.shape[1], image.shape[0]) != size:
-        image = cv2.resize(image, size, interpolation=cv2.INTER_AREA)
+        image = _bytes(cv2.resize(image, size, interpolation=cv2.INTER_AREA))
     return image
 
 
 # ---------------------------------------------------------------- filters and segmentation
 
 
-def low_pass(rgb: np.ndarray, ksize: int = 3) -> np.ndarray:
+def low_pass(rgb: ByteArray, ksize: int = 3) -> ByteArray:
     """Gaussian low-pass filter (§2.2) with a ksize x ksize kernel; 1 leaves the image as is.
 
     The kernel is cv2.GaussianBlur's, applied with sepFilter2D: for frames this small,
@@ -188,7 +202,7 @@ def low_pass(rgb: np.ndarray, ksize: int = 3) -> np.ndarray:
     if ksize == 1:
         return rgb.copy()
     kernel = cv2.getGaussianKernel(ksize, 0)
-    return cv2.sepFilter2D(rgb, -1, kernel, kernel, borderType=cv2.BORDER_REFLECT_101)
+    return _bytes(cv2.sepFilter2D(rgb, -1, kernel, kernel, borderType=cv2.BORDER_REFLECT_101))
 
 
 @dataclass(frozen=True, eq=False)
@@ -199,9 +213,9 @@ class _Classifier:
     (ties go to the earlier prototype). With at most 16 prototypes in [-255, 510]^3 the
     products, their sums and the bias are integers below 2**24, hence exact in float32."""
 
-    weights: np.ndarray  # (n, 3) float32
-    bias: np.ndarray  # (n, 1) float32
-    lut: np.ndarray  # (256,) uint8: low byte -> label; prototype k's tag is slots - 1 - k
+    weights: NDArray[np.float32]  # (n, 3)
+    bias: NDArray[np.float32]  # (n, 1)
+    lut: ByteArray  # (256,): low byte -> label; prototype k's tag is slots - 1 - k
 
     @classmethod
     def of(cls, prototypes: Sequence[Prototype]) -> _Classifier:
@@ -219,16 +233,16 @@ class _Classifier:
         return cls(_frozen((2 * slots * q).astype(np.float32)),
                    _frozen(bias[:, None].astype(np.float32)), _frozen(lut))
 
-    def __call__(self, rgb: np.ndarray) -> np.ndarray:
+    def __call__(self, rgb: ByteArray) -> ByteArray:
         h, w = rgb.shape[:2]
         channels = np.stack(cv2.split(rgb)).reshape(3, -1).astype(np.float32)  # C order: fast
         scores = self.weights @ channels
         scores += self.bias
         low_byte = scores.max(axis=0).astype(np.int32).astype(np.uint8)
-        return cv2.LUT(low_byte, self.lut).reshape(h, w)
+        return _bytes(cv2.LUT(low_byte, self.lut)).reshape(h, w)
 
 
-def segment(rgb: np.ndarray, prototypes: Sequence[Prototype]) -> np.ndarray:
+def segment(rgb: ByteArray, prototypes: Sequence[Prototype]) -> ByteArray:
     """Label each pixel by its nearest prototype (squared Euclidean distance in RGB, §2.3)."""
     return _classifier(tuple(prototypes))(_check_image(rgb, 3, "an RGB image"))
 
@@ -238,7 +252,7 @@ def _classifier(prototypes: tuple[Prototype, ...]) -> _Classifier:
     return _Classifier.of(prototypes)  # compiling a palette costs about a fifth of a frame
 
 
-def mode_filter(labels: np.ndarray, size: int = 5) -> np.ndarray:
+def mode_filter(labels: ByteArray, size: int = 5) -> ByteArray:
     """Majority label in each size x size window (§2.3), mirrored at the image border.
 
     Ties go to the label listed first in LABELS (obstacle, danger, free, target, unknown):
@@ -262,8 +276,8 @@ def mode_filter(labels: np.ndarray, size: int = 5) -> np.ndarray:
     return out
 
 
-def dilate(labels: np.ndarray, iterations: int,
-           classes: Sequence[str] = ("obstacle",)) -> np.ndarray:
+def dilate(labels: ByteArray, iterations: int,
+           classes: Sequence[str] = ("obstacle",)) -> ByteArray:
     """Grow the pixels of ``classes`` by ``iterations`` pixels (§2.4), never over target pixels.
 
     Equal to ``iterations`` 3x3 dilations (the authors' 10 at 160x120) done as one square
@@ -286,7 +300,7 @@ def dilate(labels: np.ndarray, iterations: int,
     return out
 
 
-def view_grid(labels: np.ndarray, bounds: CellBounds) -> ViewGrid:
+def view_grid(labels: ByteArray, bounds: CellBounds) -> ViewGrid:
     """Per cell, the fraction of pixels of each class (§3); unknown pixels are left out.
 
     A cell without any classified pixel counts as 100% obstacle: what cannot be seen is unsafe.
@@ -306,7 +320,7 @@ def view_grid(labels: np.ndarray, bounds: CellBounds) -> ViewGrid:
 
 
 @functools.lru_cache(maxsize=16)
-def _cell_codes(bounds: CellBounds) -> np.ndarray:
+def _cell_codes(bounds: CellBounds) -> ByteArray:
     """5 * (the pixel's cell, numbered row by row), as uint8 (H, W)."""
     rows = np.repeat(np.arange(SHAPE[0]) * SHAPE[1], [b - a for a, b in bounds.rows])
     cols = np.repeat(np.arange(SHAPE[1]), [b - a for a, b in bounds.cols])
@@ -320,11 +334,11 @@ def _cell_codes(bounds: CellBounds) -> np.ndarray:
 class VisionStages:
     """Every intermediate image of one frame, at the working resolution, for visualisation."""
 
-    rgb: np.ndarray
-    blurred: np.ndarray
-    labels: np.ndarray
-    filtered: np.ndarray
-    expanded: np.ndarray
+    rgb: ByteArray
+    blurred: ByteArray
+    labels: ByteArray
+    filtered: ByteArray
+    expanded: ByteArray
     grid: ViewGrid
 
 
@@ -341,11 +355,11 @@ class VisionPipeline:
                               f"got {type(self.config).__name__}")
         object.__setattr__(self, "_classify", _classifier(self.config.prototypes))
 
-    def process(self, frame: np.ndarray) -> ViewGrid:
+    def process(self, frame: ByteArray) -> ViewGrid:
         """The view grid of one YUYV frame (H, W, 2)."""
         return self.process_stages(frame).grid
 
-    def process_stages(self, frame: np.ndarray) -> VisionStages:
+    def process_stages(self, frame: ByteArray) -> VisionStages:
         """All stages of one frame; frames wider than the working width are reduced first."""
         cfg = self.config
         frame = _check_frame(frame)
