@@ -42,11 +42,13 @@ def load_rulebases(planner: str, overrides: Overrides | None = None) -> list[fuz
 
 
 def _fuzzy_mdp(o: Mapping[str, Any]) -> Planner:
-    return FuzzyMDP(*load_rulebases("fuzzy-mdp", o["rulebases"]))
+    reward, heading = load_rulebases("fuzzy-mdp", o["rulebases"])  # FuzzyMDP.RULEBASES order
+    return FuzzyMDP(reward=reward, heading=heading)
 
 
 def _linguistic(o: Mapping[str, Any]) -> Planner:
-    return Linguistic(*load_rulebases("linguistic", o["rulebases"]))
+    (rules,) = load_rulebases("linguistic", o["rulebases"])
+    return Linguistic(rules=rules)
 
 
 def _mdp_linear(o: Mapping[str, Any]) -> Planner:
