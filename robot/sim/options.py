@@ -45,10 +45,10 @@ class EpisodeOptions:
         if self.resolution not in RESOLUTIONS:
             raise ValueError(f"resolution: expected one of {', '.join(RESOLUTIONS)}, "
                              f"found {self.resolution!r}")
-        for name, low in (("seed", 0), ("max_steps", 1), ("stuck_steps", 1)):
+        for name, least in (("seed", 0), ("max_steps", 1), ("stuck_steps", 1)):
             value = getattr(self, name)
-            if value is not None and (not isinstance(value, int) or value < low):
-                raise ValueError(f"{name}: expected an integer >= {low}, found {value!r}")
+            if value is not None and (not isinstance(value, int) or value < least):
+                raise ValueError(f"{name}: expected an integer >= {least}, found {value!r}")
         for name, (low, high, above) in NOISE_BOUNDS.items():
             value = getattr(self, name)
             if value is not None and not (math.isfinite(value) and low <= value <= high):

@@ -131,7 +131,7 @@ def write_video(result: EpisodeResult, out: Path, fps: float = 5.0) -> Path | No
         return None
     size = (320, 240)
     path = out / "camera.mp4"
-    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), fps,
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter.fourcc(*"mp4v"), fps,
                              (size[0] * 2, size[1]))
     try:
         for stages in frames:
