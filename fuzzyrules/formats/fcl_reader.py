@@ -23,7 +23,7 @@ from .fcl_lexer import ACCUMULATIONS, tokens
 from .fcl_rules import Condition, Vocabulary
 from .fll_terms import CLASSES, read_input_term
 from .names import Names, identifier
-from .reading import Failed, Reader, Token
+from .reading import Cursor, Failed, Reader, Token
 
 __all__ = ["loads"]
 
@@ -34,42 +34,6 @@ _SHORT = {"trian": ("triangle", (0, 1, 2)), "trape": ("trapezoid", (0, 1, 2, 3))
 _STOPS = frozenset({"term", "range", "lock", "method", "default", "accu", "end_fuzzify",
                     "end_defuzzify", ";"})
 _MAMDANI = ("cog", "coa", "lm", "rm", "mm", "cogf", "com")
-
-
-class Cursor:
-    """A position in the token list, with keyword tests that ignore case."""
-
-    def __init__(self, reader: Reader, found: list[Token]) -> None:
-        self.reader, self.tokens, self.i = reader, found, 0
-
-    def word(self, k: int = 0) -> str:
-        return self.tokens[self.i + k].lower() if self.i + k < len(self.tokens) else ""
-
-    def take(self, what: str) -> Token:
-        if self.i >= len(self.tokens):
-            raise self.reader.fail(self.reader.end_of_file(), "FR003",
-                                   f"expected {what}, found the end of the file")
-        self.i += 1
-        return self.tokens[self.i - 1]
-
-    def expect(self, word: str, what: str | None = None) -> Token:
-        token = self.take(what or f"'{word.upper()}'")
-        if token.lower() != word:
-            raise self.reader.fail(token, "FR001", f"expected {what or repr(word.upper())}, "
-                                   f"found '{token.text}'")
-        return token
-
-    def optional(self, word: str) -> bool:
-        if self.word() == word:
-            self.i += 1
-            return True
-        return False
-
-    def name(self, what: str) -> Token:
-        token = self.take(what)
-        if not (token.text[0].isalpha() or token.text[0] == "_"):
-            raise self.reader.fail(token, "FR001", f"expected {what}, found '{token.text}'")
-        return token
 
 
 @dataclass
@@ -111,8 +75,8 @@ class _Import:
                                        "FUZZIFY, DEFUZZIFY, RULEBLOCK or END_FUNCTION_BLOCK, "
                                        f"found '{token.text}'")
             handler(token)
-        if self.at.i < len(self.at.tokens):
-            raise self.reader.fail(self.at.tokens[self.at.i], "FR001", "expected the end of "
+        if not self.at.at_end():
+            raise self.reader.fail(self.at.here(), "FR001", "expected the end of "
                                    "the file after END_FUNCTION_BLOCK (one function block)")
 
     def declarations(self, head: Token) -> None:
@@ -346,7 +310,8 @@ def loads(text: str, *, path: str = "<string>") -> RuleBase:
     """The Takagi-Sugeno rule base written in FCL ``text``; `RuleBaseError` otherwise."""
     reader = Reader(text, path)
     try:
-        importer = _Import(reader, Cursor(reader, tokens(reader)))
+        importer = _Import(reader, Cursor(reader, tokens(reader), reader.end_of_file(),
+                                          fold_case=True))
         importer.run()
         reader.check()
         return _assemble(importer)

@@ -10,17 +10,13 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 from .. import model as m
 from ..engine.operators import HEDGES
 from ..language.arithmetic import did_you_mean
 from .fcl_lexer import ACCUMULATIONS, CONJUNCTIONS, DISJUNCTIONS, DUALS
 from .names import Names
-from .reading import MAX_NESTING, Reader, Token
-
-if TYPE_CHECKING:
-    from .fcl_reader import Cursor
+from .reading import MAX_NESTING, Cursor, Reader, Token
 
 __all__ = ["Condition", "Vocabulary"]
 
@@ -44,7 +40,7 @@ class Condition:
 
     def block(self, labels: Names, several: bool
               ) -> tuple[m.RuleBlock, list[m.Rule], dict[str, set[str | None]]]:
-        head = self.at.tokens[self.at.i - 1]
+        head = self.at.last()
         if self.at.word() not in ("and", "or", "act", "accu", "rule", "end_ruleblock"):
             head = self.at.name("a rule block name")
         label = labels.add(head.text if head.lower() != "ruleblock" else "rules") \
@@ -105,7 +101,7 @@ class Condition:
         antecedent = self.disjunction()
         self.at.expect("then", "'THEN', 'AND' or 'OR'")
         conclusions = self.conclusions()
-        end = self.at.tokens[self.at.i - 1]
+        end = self.at.last()
         self.at.optional(";")
         span = self.reader.span(start, end)
         rule_id = label.text if label.text.replace(".", "", 1).isdigit() or \
@@ -129,19 +125,19 @@ class Condition:
 
     def chain(self, word: str, operand: Callable[[], m.Antecedent],
               node: type[m.And] | type[m.Or]) -> m.Antecedent:
-        first = self.at.tokens[min(self.at.i, len(self.at.tokens) - 1)]
+        first = self.at.here()
         parts = [operand()]
         while self.at.optional(word):
             parts.append(operand())
         if len(parts) == 1:
             return parts[0]
-        return node(tuple(parts), self.reader.span(first, self.at.tokens[self.at.i - 1]))
+        return node(tuple(parts), self.reader.span(first, self.at.last()))
 
     def negation(self) -> m.Antecedent:
-        first = self.at.tokens[min(self.at.i, len(self.at.tokens) - 1)]
+        first = self.at.here()
         if self.at.optional("not"):
             inner = self.nested(self.negation)
-            return m.Not(inner, self.reader.span(first, self.at.tokens[self.at.i - 1]))
+            return m.Not(inner, self.reader.span(first, self.at.last()))
         if self.at.optional("("):
             inner = self.nested(self.disjunction)
             self.at.expect(")")
@@ -151,7 +147,7 @@ class Condition:
     def nested(self, rule: Callable[[], m.Antecedent]) -> m.Antecedent:
         self.depth += 1
         if self.depth > MAX_NESTING:
-            raise self.reader.fail(self.at.tokens[self.at.i - 1], "FR006",
+            raise self.reader.fail(self.at.last(), "FR006",
                                    f"conditions nested deeper than {MAX_NESTING} levels")
         try:
             return rule()

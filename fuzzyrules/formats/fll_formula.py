@@ -17,7 +17,7 @@ import numpy as np
 from .. import model as m
 from ..errors import Span
 from ..language.arithmetic import BUILTINS, FUNCTIONS, did_you_mean, element_name
-from .reading import MAX_NESTING, Reader, Token
+from .reading import MAX_NESTING, Cursor, Reader, Token
 
 __all__ = ["parse_formula", "write_formula", "write_number"]
 
@@ -34,37 +34,33 @@ class _Parser:
 
     def __init__(self, reader: Reader, tokens: list[Token], resolve: Callable[[Token], m.Expr]
                  ) -> None:
-        self.reader, self.tokens, self.resolve = reader, tokens, resolve
-        self.i = 0
+        self.reader, self.resolve = reader, resolve
+        last = tokens[-1]
+        self.at = Cursor(reader, tokens, Token("", last.line, last.end),
+                         ending="the end of the formula")
         self.depth = 0
 
-    def peek(self) -> str:
-        return self.tokens[self.i].text if self.i < len(self.tokens) else ""
-
     def take(self) -> Token:
-        if self.i >= len(self.tokens):
-            end = self.tokens[-1] if self.tokens else Token("", 1, 1)
-            raise self.reader.fail(Token("", end.line, end.end), "FR003",
-                                   "expected an operand, found the end of the formula")
-        self.i += 1
-        return self.tokens[self.i - 1]
+        """The next token: at the end, an operand is what is missing."""
+        return self.at.take("an operand")
 
     def span(self, start: int) -> Span:
         """From the token at ``start`` to the last one taken."""
-        return self.reader.span(self.tokens[start], self.tokens[max(self.i - 1, start)])
+        tokens = self.at.tokens
+        return self.reader.span(tokens[start], tokens[max(self.at.i - 1, start)])
 
     def sum(self) -> m.Expr:
-        first = self.i
+        first = self.at.i
         left = self.product()
-        while self.peek() in ("+", "-"):
+        while self.at.word() in ("+", "-"):
             op = self.take().text
             left = m.Binary(op, left, self.product(), self.span(first))  # type: ignore[arg-type]
         return left
 
     def product(self) -> m.Expr:
-        first = self.i
+        first = self.at.i
         left = self.unary()
-        while self.peek() in ("*", "/", "%"):
+        while self.at.word() in ("*", "/", "%"):
             token = self.take()
             if token.text == "%":
                 raise self.reader.fail(token, "FR109", "FuzzyLite's '%' (numpy remainder) has "
@@ -73,23 +69,23 @@ class _Parser:
         return left
 
     def unary(self) -> m.Expr:
-        if self.peek() in ("-", ".-", "+", ".+"):
-            first, token = self.i, self.take()
+        if self.at.word() in ("-", ".-", "+", ".+"):
+            first, token = self.at.i, self.take()
             operand = self.nested(self.unary)
             return m.Unary("-" if "-" in token.text else "+", operand, self.span(first))
         return self.power()
 
     def power(self) -> m.Expr:
-        first = self.i
+        first = self.at.i
         base = self.prefix()
-        if self.peek() in ("^", "**"):
+        if self.at.word() in ("^", "**"):
             self.take()
             return m.Binary("^", base, self.nested(self.unary), self.span(first))
         return base
 
     def prefix(self) -> m.Expr:
-        if self.peek() == "~":
-            first = self.i
+        if self.at.word() == "~":
+            first = self.at.i
             self.take()
             return m.Unary("-", self.nested(self.prefix), self.span(first))
         return self.atom()
@@ -97,7 +93,7 @@ class _Parser:
     def nested(self, rule: Callable[[], m.Expr]) -> m.Expr:
         self.depth += 1
         if self.depth > MAX_NESTING:
-            raise self.reader.fail(self.tokens[min(self.i, len(self.tokens) - 1)], "FR006",
+            raise self.reader.fail(self.at.here(), "FR006",
                                    f"formula nested deeper than {MAX_NESTING} levels")
         try:
             return rule()
@@ -108,26 +104,26 @@ class _Parser:
         token = self.take()
         if token.text == "(":
             inner = self.nested(self.sum)
-            self.expect(")")
+            self.close()
             return inner
         if re.fullmatch(_NUMBER, token.text):
             return m.Num(self.reader.number(token), "", self.reader.span(token))
         if not re.fullmatch(_NAME, token.text):
             raise self.reader.fail(token, "FR001", f"expected an operand, found '{token.text}'")
-        if self.peek() == "(":
+        if self.at.word() == "(":
             return self.call(token)
         return self.resolve(token)
 
     def call(self, name: Token) -> m.Expr:
-        first = self.i - 1
+        first = self.at.i - 1
         self.take()
         args: list[m.Expr] = []
-        while self.peek() != ")":
+        while self.at.word() != ")":
             args.append(self.nested(self.sum))
-            if self.peek() != ",":
+            if self.at.word() != ",":
                 break
             self.take()
-        self.expect(")")
+        self.close()
         func = _FUNCTION_ALIASES.get(name.text, name.text)
         if func == "pi" and not args:
             return m.Name("pi", self.span(first))
@@ -140,11 +136,11 @@ class _Parser:
                                    f"argument{'s' if arity != 1 else ''}, found {len(args)}")
         return m.Call(func, tuple(args), self.span(first))
 
-    def expect(self, text: str) -> None:
-        if self.peek() != text:
-            found = f"'{self.peek()}'" if self.peek() else "the end of the formula"
-            where = self.tokens[self.i] if self.i < len(self.tokens) else self.tokens[-1]
-            raise self.reader.fail(where, "FR001", f"expected '{text}', found {found}")
+    def close(self) -> None:
+        """The ``)`` of a group or call; missing at the end, the last token is blamed."""
+        if self.at.word() != ")":
+            found = f"'{self.at.word()}'" if self.at.word() else "the end of the formula"
+            raise self.reader.fail(self.at.here(), "FR001", f"expected ')', found {found}")
         self.take()
 
 
@@ -165,9 +161,9 @@ def parse_formula(reader: Reader, text: Token, resolve: Callable[[Token], m.Expr
         raise reader.fail(text, "FR003", "expected a formula, found nothing")
     parser = _Parser(reader, tokens, resolve)
     expr = parser.sum()
-    if parser.i < len(tokens):
-        raise reader.fail(tokens[parser.i], "FR001", f"expected an operator, found "
-                          f"'{tokens[parser.i].text}'")
+    if not parser.at.at_end():
+        raise reader.fail(parser.at.here(), "FR001", f"expected an operator, found "
+                          f"'{parser.at.here().text}'")
     return expr
 
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from .. import model as m
 from ..engine.operators import HEDGES
 from ..language.arithmetic import did_you_mean
-from .reading import MAX_NESTING, Reader, Token, words
+from .reading import MAX_NESTING, Cursor, Reader, Token, words
 
 __all__ = ["InputRef", "OutputRef", "RuleParser"]
 
@@ -43,12 +43,14 @@ class RuleParser:
     def __init__(self, reader: Reader, inputs: Mapping[str, InputRef],
                  outputs: Mapping[str, OutputRef]) -> None:
         self.reader, self.inputs, self.outputs = reader, inputs, outputs
-        self.tokens: list[Token] = []
-        self.i = 0
+        self.at = self.cursor([], Token("", 1, 1))
         self.depth = 0
         self.used: dict[str, Token] = {}
         self.hedges: tuple[str, ...] = ()
-        self.stop = Token("", 1, 1)  # what follows the tokens being parsed
+
+    def cursor(self, tokens: list[Token], stop: Token) -> Cursor:
+        """A cursor over part of a rule; ``stop`` is what follows it (blamed at its end)."""
+        return Cursor(self.reader, tokens, stop, code="FR001", ending="the end of the rule")
 
     def rule(self, value: Token, block: str | None) -> m.Rule | None:
         """The rule written in ``value``; None when it only assigns disabled outputs."""
@@ -63,8 +65,8 @@ class RuleParser:
         weight = self.weight(tokens[stop:], value) if stop < len(tokens) else 1.0
         self.used = {}
         antecedent = self.antecedent(tokens[1:then], tokens[then])
-        self.stop = tokens[stop] if stop < len(tokens) else Token("", value.line, value.end)
-        consequents = self.consequents(tokens[then + 1:stop], tokens[then])
+        end = tokens[stop] if stop < len(tokens) else Token("", value.line, value.end)
+        consequents = self.consequents(tokens[then + 1:stop], tokens[then], end)
         if not consequents:
             return None
         span = self.reader.span(tokens[0], tokens[-1])
@@ -89,20 +91,11 @@ class RuleParser:
     def antecedent(self, tokens: list[Token], then: Token) -> m.Antecedent:
         if not tokens:
             raise self._expected("a condition", then)
-        self.tokens, self.i, self.stop = tokens, 0, then
+        self.at = self.cursor(tokens, then)
         node = self.disjunction()
-        if self.i < len(tokens):
-            raise self._expected("'and', 'or' or 'then'", tokens[self.i])
+        if not self.at.at_end():
+            raise self._expected("'and', 'or' or 'then'", self.at.here())
         return node
-
-    def peek(self) -> str:
-        return self.tokens[self.i].text if self.i < len(self.tokens) else ""
-
-    def take(self, what: str) -> Token:
-        if self.i >= len(self.tokens):
-            raise self._expected(what, self.stop)
-        self.i += 1
-        return self.tokens[self.i - 1]
 
     def disjunction(self) -> m.Antecedent:
         return self.chain("or", self.conjunction, m.Or)
@@ -112,43 +105,38 @@ class RuleParser:
 
     def chain(self, word: str, operand: Callable[[], m.Antecedent],
               node: type[m.And] | type[m.Or]) -> m.Antecedent:
-        first = self.tokens[min(self.i, len(self.tokens) - 1)]
+        first = self.at.here()
         parts = [operand()]
-        while self.peek() == word:
-            self.used.setdefault(word, self.take(word))
+        while self.at.word() == word:
+            self.used.setdefault(word, self.at.take(word))
             parts.append(operand())
         if len(parts) == 1:
             return parts[0]
-        return node(tuple(parts), self.reader.span(first, self.tokens[self.i - 1]))
+        return node(tuple(parts), self.reader.span(first, self.at.last()))
 
     def primary(self) -> m.Antecedent:
-        if self.peek() != "(":
+        if self.at.word() != "(":
             return self.proposition()
-        opening = self.take("'('")
+        opening = self.at.take("'('")
         self.depth += 1
         if self.depth > MAX_NESTING:
             raise self.reader.fail(opening, "FR006", f"parentheses nested deeper than "
                                    f"{MAX_NESTING} levels")
         inner = self.disjunction()
         self.depth -= 1
-        if self.peek() != ")":
-            raise self._expected("')'", self.tokens[self.i] if self.i < len(self.tokens)
-                                 else self.stop)
-        self.take("')'")
+        self.at.expect(")")
         return inner
 
     def proposition(self) -> m.Antecedent:
-        variable = self.take("an input")
+        variable = self.at.take("an input")
         ref = self.input(variable)
-        keyword = self.take("'is'")
-        if keyword.text != "is":
-            raise self._expected("'is'", keyword)
+        self.at.expect("is")
         hedges: list[Token] = []
-        while self.peek() in _FLL_HEDGES:
-            hedges.append(self.take("a hedge"))
+        while self.at.word() in _FLL_HEDGES:
+            hedges.append(self.at.take("a hedge"))
             if hedges[-1].text == m.ANY:
                 return self.anything(ref, variable, hedges)
-        term = self.take("a term")
+        term = self.at.take("a term")
         name = ref.terms.get(term.text)
         if name is None:
             raise self.reader.fail(term, "FR101", f"unknown term '{term.text}' of input "
@@ -179,14 +167,15 @@ class RuleParser:
 
     # --- consequents -------------------------------------------------------------------
 
-    def consequents(self, tokens: list[Token], then: Token) -> tuple[m.Assignment, ...]:
+    def consequents(self, tokens: list[Token], then: Token, end: Token
+                    ) -> tuple[m.Assignment, ...]:
         if not tokens:
             raise self._expected("a consequent", then)
-        self.tokens, self.i = tokens, 0
+        self.at = self.cursor(tokens, end)
         found: dict[str, m.Assignment] = {}
         hedges: tuple[str, ...] = ()
         while True:
-            output = self.take("an output")
+            output = self.at.take("an output")
             assignment = self.conclusion(output, hedges)
             hedges = self.hedges
             if assignment is not None:
@@ -194,10 +183,9 @@ class RuleParser:
                     raise self.reader.fail(output, "FR110", f"output '{output.text}' is "
                                            "assigned twice in this rule")
                 found[assignment.output] = assignment
-            if self.i == len(tokens):
+            if self.at.at_end():
                 return tuple(found.values())
-            if self.take("'and'").text != "and":
-                raise self._expected("'and' or 'with'", self.tokens[self.i - 1])
+            self.at.expect("and", "'and' or 'with'")
 
     def conclusion(self, output: Token, earlier: tuple[str, ...]) -> m.Assignment | None:
         """One ``output is [hedges] term``. FuzzyLite hedges the rule's activation in place, so
@@ -208,16 +196,14 @@ class RuleParser:
             known = f"'{output.text}' is an input" if output.text in self.inputs else \
                 f"unknown output '{output.text}'{did_you_mean(output.text, self.outputs)}"
             raise self.reader.fail(output, "FR104", known)
-        keyword = self.take("'is'")
-        if keyword.text != "is":
-            raise self._expected("'is'", keyword)
+        self.at.expect("is")
         hedges: list[Token] = []
-        while self.peek() in _FLL_HEDGES:
-            hedges.append(self.take("a hedge"))
+        while self.at.word() in _FLL_HEDGES:
+            hedges.append(self.at.take("a hedge"))
             if hedges[-1].text == m.ANY:
                 raise self.reader.fail(hedges[-1], "FR107", "hedge 'any' in a consequent has "
                                        "no Takagi-Sugeno meaning")
-        term = self.take("a term")
+        term = self.at.take("a term")
         template = ref.terms.get(term.text)
         if template is None:
             raise self.reader.fail(term, "FR101", f"unknown term '{term.text}' of output "

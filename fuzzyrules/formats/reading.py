@@ -1,5 +1,5 @@
-"""What the importers share: tokens with positions, one list of diagnostics per foreign file,
-and the same input bounds as the rule parser.
+"""What the importers share: tokens with positions, one cursor over them, one list of
+diagnostics per foreign file, and the same input bounds as the rule parser.
 
 Importers never execute text: they split it into `Token`s and build model nodes by hand.
 """
@@ -15,7 +15,7 @@ from typing import TypeVar
 from ..errors import Diagnostic, RuleBaseError, Span
 from ..limits import MAX_NESTING, MAX_SOURCE_CHARS, number_problem
 
-__all__ = ["MAX_NESTING", "Failed", "Reader", "Token", "words"]
+__all__ = ["MAX_NESTING", "Cursor", "Failed", "Reader", "Token", "words"]
 
 T = TypeVar("T")
 
@@ -105,3 +105,66 @@ class Reader:
     def end_of_file(self) -> Token:
         lines = self.text.splitlines() or [""]
         return Token("", len(lines), len(lines[-1]) + 1)
+
+
+class Cursor:
+    """A position in a token list, read by the importers' recursive-descent parsers.
+
+    Formats differ only in what running out of tokens says: ``end`` is the token blamed (its
+    text, when it has one, is what was found), ``code`` and ``ending`` the code and words of
+    the message; ``fold_case`` compares keywords without case (FCL).
+    """
+
+    def __init__(self, reader: Reader, tokens: list[Token], end: Token, *, code: str = "FR003",
+                 ending: str = "the end of the file", fold_case: bool = False) -> None:
+        self.reader, self.tokens, self.i = reader, tokens, 0
+        self.end, self.code, self.ending, self.fold_case = end, code, ending, fold_case
+
+    def _key(self, text: str) -> str:
+        return text.lower() if self.fold_case else text
+
+    def word(self, k: int = 0) -> str:
+        """The text of the token ``k`` ahead (lower case when folding), "" past the end."""
+        at = self.i + k
+        return self._key(self.tokens[at].text) if at < len(self.tokens) else ""
+
+    def at_end(self) -> bool:
+        return self.i >= len(self.tokens)
+
+    def here(self) -> Token:
+        """The next token, or the last one at the end: where a node being read starts."""
+        return self.tokens[min(self.i, len(self.tokens) - 1)]
+
+    def last(self) -> Token:
+        """The token taken last."""
+        return self.tokens[self.i - 1]
+
+    def take(self, what: str) -> Token:
+        """The next token; ``what`` names what was expected, should there be none."""
+        if self.at_end():
+            found = f"'{self.end.text}'" if self.end.text else self.ending
+            raise self.reader.fail(self.end, self.code, f"expected {what}, found {found}")
+        self.i += 1
+        return self.tokens[self.i - 1]
+
+    def expect(self, word: str, what: str | None = None) -> Token:
+        """The next token, which must be ``word``."""
+        what = what or repr(word.upper() if self.fold_case else word)
+        token = self.take(what)
+        if self._key(token.text) != word:
+            raise self.reader.fail(token, "FR001", f"expected {what}, found '{token.text}'")
+        return token
+
+    def optional(self, word: str) -> bool:
+        """Whether the next token is ``word``, taking it if so."""
+        if self.word() == word:
+            self.i += 1
+            return True
+        return False
+
+    def name(self, what: str) -> Token:
+        """The next token, which must start like a name (a letter or ``_``)."""
+        token = self.take(what)
+        if not (token.text[0].isalpha() or token.text[0] == "_"):
+            raise self.reader.fail(token, "FR001", f"expected {what}, found '{token.text}'")
+        return token
