@@ -20,6 +20,7 @@ __all__ = [
     "Assignment",
     "Binary",
     "Call",
+    "Claim",
     "Constant",
     "Expectation",
     "Expr",
@@ -28,6 +29,7 @@ __all__ = [
     "InputVariable",
     "Keyword",
     "Linear",
+    "Monotonic",
     "Name",
     "Not",
     "Num",
@@ -299,13 +301,35 @@ class Simplex:
 
 @dataclass(frozen=True)
 class Expectation:
-    """``expect a > b >= c [within tol]``: operands are expressions over output calls."""
+    """``expect a > b >= c [within tol]``: operands are expressions over output calls, and
+    outputs named without a call, which make it a claim about every point of the domain.
+
+    ``spelling`` is how the line was written: ``"fires"`` for ``expect some rule fires
+    everywhere``, the readable form of ``coverage > 0``, which it equals.
+    """
 
     operands: tuple[Expr, ...]
     operators: tuple[str, ...]
     tolerance: float = 0.0
     text: str = field(default="", compare=False)
     span: Span = _span()
+    spelling: Literal["compare", "fires"] = field(default="compare", compare=False)
+
+
+@dataclass(frozen=True)
+class Monotonic:
+    """``expect reward increasing in target [within tol]``: over the domain, raising the input
+    (the rest of its simplex shrinking in proportion) never lowers the output by more than
+    ``tolerance`` (never raises it, for ``decreasing``)."""
+
+    output: str
+    input: str  # a scalar input or an array element: ``cell[1,2]``
+    increasing: bool
+    tolerance: float = 0.0
+    span: Span = _span()
+
+
+Claim = Expectation | Monotonic
 
 
 @dataclass(frozen=True)

@@ -31,7 +31,7 @@ class RuleBase:
     term_sets: tuple[m.TermSet, ...] = ()
     arrays: tuple[m.InputArray, ...] = ()
     domain: tuple[m.Simplex, ...] = ()
-    expectations: tuple[m.Expectation, ...] = ()
+    expectations: tuple[m.Claim, ...] = ()
     blocks: tuple[m.RuleBlock, ...] = ()
     path: str = field(default="<string>", compare=False)
     source: str | None = field(default=None, compare=False, repr=False)

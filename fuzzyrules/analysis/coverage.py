@@ -19,8 +19,8 @@ from ..engine.membership import FloatArray
 from ..engine.strengths import GeneralLayer
 from ..rule_base import RuleBase
 
-__all__ = ["DEFAULT_THRESHOLD", "Coverage", "coverage_by_output", "grid_domain", "sample_domain",
-           "strongest_by_output", "weakest"]
+__all__ = ["DEFAULT_THRESHOLD", "Coverage", "checked_points", "coverage_by_output", "grid_domain",
+           "point_text", "sample_domain", "simplex_groups", "strongest_by_output", "weakest"]
 
 DEFAULT_THRESHOLD = 0.01
 DEFAULT_SAMPLES = 20_000
@@ -52,6 +52,33 @@ def sample_domain(rb: RuleBase, n: int, seed: int = 0) -> FloatArray:
         column[: min(2, n)] = [u.low, u.high][: min(2, n)]
         points[rows[name]] = column
     return points
+
+
+def simplex_groups(rb: RuleBase) -> list[tuple[list[int], bool]]:
+    """Each group of input rows one simplex ties together (one per array element), and
+    whether that simplex is partial."""
+    rows = {v.name: i for i, v in enumerate(rb.inputs)}
+    return [(group, s.partial) for s in rb.domain for group in _simplex_rows(rb, s.members, rows)]
+
+
+def point_text(rb: RuleBase, point: dict[str, float], to: dict[str, float] | None = None) -> str:
+    """``x=0.25, y=1``; an input array whose elements are all equal shows once: ``cell=0``.
+    With ``to``, a second point: the inputs that differ show both values, ``x=0.25 -> 0.5``."""
+    def value(name: str) -> str:
+        moved = to is not None and to[name] != point[name]
+        return f"{point[name]:.4g}" + (f" -> {to[name]:.4g}" if moved and to else "")
+    parts: list[str] = []
+    shown: set[str] = set()
+    for v in rb.inputs:
+        if v.array is None:
+            parts.append(f"{v.name}={value(v.name)}")
+        elif v.array not in shown:
+            shown.add(v.array)
+            elements = [e.name for e in rb.inputs if e.array == v.array]
+            values = {value(e) for e in elements}
+            parts.extend([f"{v.array}={values.pop()}"] if len(values) == 1
+                         else (f"{e}={value(e)}" for e in elements))
+    return ", ".join(parts)
 
 
 def _simplex_rows(rb: RuleBase, members: tuple[str, ...], rows: dict[str, int]
@@ -87,11 +114,17 @@ def coverage_by_output(rb: RuleBase, samples: int = DEFAULT_SAMPLES, seed: int =
     written = {a.output for r in rb.rules for a in r.consequents}
     if not written:
         return {}
-    n = max(1, min(samples, _MAX_COORDINATES // max(len(rb.inputs), 1)))
-    points = np.hstack([grid_domain(rb, n), sample_domain(rb, n, seed)])
+    points = checked_points(rb, samples, seed)
     strengths = strongest_by_output(rb, points)
     return {o.name: weakest(rb, points, strengths[o.name]) for o in rb.outputs
             if o.name in written}
+
+
+def checked_points(rb: RuleBase, samples: int, seed: int = 0) -> FloatArray:
+    """The points sampled checks judge: a regular grid as fine as ``samples`` points allow and
+    as many random points, vertices first (fewer of each when there are many inputs)."""
+    n = max(1, min(samples, _MAX_COORDINATES // max(len(rb.inputs), 1)))
+    return np.hstack([grid_domain(rb, n), sample_domain(rb, n, seed)])
 
 
 def weakest(rb: RuleBase, points: FloatArray, best: FloatArray) -> Coverage:

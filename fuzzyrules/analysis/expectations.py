@@ -20,11 +20,19 @@ from .. import model as m
 from ..engine.engine import Engine
 from ..errors import InputError
 from ..language.arithmetic import BUILTINS, FUNCTIONS, element_name, evaluate
-from ..language.printer import format_expr
+from ..language.printer import format_expectation, format_expr
 from ..rule_base import RuleBase
-from .coverage import DEFAULT_SAMPLES, Coverage, coverage_by_output
+from .claims import (
+    Counterexample,
+    input_range,
+    is_pointwise,
+    monotone_counterexample,
+    nan_engine,
+    pointwise_counterexample,
+)
+from .coverage import DEFAULT_SAMPLES, Coverage, checked_points, coverage_by_output
 
-__all__ = ["Outcome", "check_expectations", "expected_coverage"]
+__all__ = ["Outcome", "SampledOutcome", "check_expectations", "expected_coverage"]
 
 _ORDER: dict[str, Callable[[float, float], bool]] = {
     "<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge,
@@ -78,14 +86,53 @@ class Outcome:
                 f"{self._shown(k + 1)}{within}")
 
 
+@dataclass(frozen=True)
+class SampledOutcome:
+    """A claim about every point (a bare output, or monotonicity), judged on ``points``
+    sampled points (``lines`` of points along the input, for monotonicity)."""
+
+    expectation: m.Claim
+    counterexample: Counterexample | None
+    points: int
+
+    @property
+    def ok(self) -> bool:
+        return self.counterexample is None
+
+    @property
+    def code(self) -> str | None:
+        return None if self.ok else "FR320"
+
+    def comparison(self) -> str:
+        text = format_expectation(self.expectation).removeprefix("expect ")
+        if isinstance(self.expectation, m.Monotonic):
+            return f"{text} along {self.points // _STEPS} lines of {_STEPS} points"
+        return f"{text} at all {self.points} points sampled"
+
+    def message(self) -> str:
+        if self.counterexample is None:
+            return f"holds: {self.comparison()}"
+        c = self.counterexample
+        return f"expectation failed at {c.where}: {c.detail}"
+
+
+_STEPS = 21  # points along each line of a monotonicity check
+
+
 def check_expectations(rb: RuleBase, engine: Engine | None = None, *,
                        samples: int = DEFAULT_SAMPLES,
-                       coverage: Mapping[str, Coverage] | None = None) -> list[Outcome]:
+                       coverage: Mapping[str, Coverage] | None = None
+                       ) -> list[Outcome | SampledOutcome]:
     """Evaluate every ``expect`` line of ``rb``, in file order; ``coverage`` may give
-    `coverage_by_output` already measured, so it is not sampled again."""
+    `coverage_by_output` already measured, so it is not sampled again. Claims about every
+    point are judged on the grid and random points coverage samples."""
     evaluator = _Evaluator(rb, engine or rb.compile(), samples, coverage)
-    outcomes = []
+    outcomes: list[Outcome | SampledOutcome] = []
     for expectation in rb.expectations:
+        if isinstance(expectation, m.Monotonic) or is_pointwise(expectation,
+                                                                evaluator.engine.outputs):
+            outcomes.append(_sampled(rb, expectation, evaluator, samples))
+            continue
         try:
             values = tuple(evaluator.value(o) for o in expectation.operands)
         except InputError as exc:
@@ -98,9 +145,29 @@ def check_expectations(rb: RuleBase, engine: Engine | None = None, *,
     return outcomes
 
 
+def _sampled(rb: RuleBase, claim: m.Claim, evaluator: _Evaluator, samples: int
+             ) -> SampledOutcome:
+    engine = nan_engine(rb)
+    if isinstance(claim, m.Monotonic):
+        base = checked_points(rb, max(1, samples // _STEPS))
+        low, high = input_range(rb, claim.input)
+        steps = np.linspace(low, high, _STEPS)
+        points = np.repeat(base, _STEPS - 1, axis=1)
+        count = base.shape[1]
+        found = monotone_counterexample(rb, engine, claim, points, np.tile(steps[:-1], count),
+                                        np.tile(steps[1:], count))
+        return SampledOutcome(claim, found, count * _STEPS)
+    points = checked_points(rb, samples)
+    found = pointwise_counterexample(rb, engine, claim, points, evaluator.value)
+    return SampledOutcome(claim, found, points.shape[1])
+
+
 def expected_coverage(rb: RuleBase) -> float | None:
-    """The threshold a file states with ``expect coverage >= t``, if it states one."""
+    """The threshold a file states with ``expect coverage >= t`` (or ``expect some rule fires
+    everywhere``: 0), if it states one."""
     for expectation in rb.expectations:
+        if isinstance(expectation, m.Monotonic):
+            continue
         ops, operands = expectation.operators, expectation.operands
         if len(ops) == 1 and ops[0] in (">=", ">") and operands[0] == m.Name("coverage"):
             return evaluate(operands[1], {c.name: c.value for c in rb.constants})

@@ -17,7 +17,7 @@ from ..errors import FuzzyRulesError, RuleBaseError, Span
 from ..model import Expr
 from . import tree as t
 from .parse import parse
-from .printer import format_antecedent, format_expr
+from .printer import FIRES, format_antecedent, format_expr
 
 __all__ = ["INDENT", "format_text"]
 
@@ -134,6 +134,12 @@ def _statement(s: t.Statement) -> str:
         case t.DomainDecl():
             members = ", ".join(m.name for m in s.members)
             return f"domain {s.kind.name}({members}{', ...' if s.partial else ''})"
+        case t.ExpectDecl() if s.spelling == "fires":
+            return FIRES
+        case t.MonotoneDecl():
+            direction = "increasing" if s.increasing else "decreasing"
+            within = f" within {format_expr(s.tolerance)}" if s.tolerance is not None else ""
+            return f"expect {s.output.name} {direction} in {format_expr(s.input)}{within}"
         case t.ExpectDecl():
             parts = [format_expr(s.operands[0])]
             for op, operand in zip(s.operators, s.operands[1:], strict=True):

@@ -15,7 +15,7 @@ from ..errors import Diagnostic, RuleBaseError, Span
 from ..limits import MAX_DEPTH, MAX_NESTING, MAX_SOURCE_CHARS, line_breaks, prescan
 from . import tree as t
 from .grammar import parser
-from .keywords import STATEMENT_STARTS
+from .keywords import COVERAGE, STATEMENT_STARTS
 
 __all__ = ["MAX_NESTING", "MAX_SOURCE_CHARS", "parse"]
 
@@ -337,6 +337,19 @@ class _Builder(Transformer[Token, Any]):
         operands = tuple(x for x in items if not (isinstance(x, Token) and x.type == "COMPARE"))
         operators = tuple(str(x) for x in items if isinstance(x, Token) and x.type == "COMPARE")
         return t.ExpectDecl(operands, operators, tolerance, self._span(meta))
+
+    def expect_monotone(self, meta: Meta, c: list[Any]) -> t.MonotoneDecl:
+        output, direction, ref, tolerance = c
+        return t.MonotoneDecl(self._ident(output), direction == "increasing", ref, tolerance,
+                              self._span(meta))
+
+    def direction(self, meta: Meta, c: list[Token]) -> str:
+        return str(c[0])
+
+    def expect_fires(self, meta: Meta, c: list[Any]) -> t.ExpectDecl:
+        span = self._span(meta)
+        return t.ExpectDecl((m.Name(COVERAGE, span), m.Num(0.0, "0", span)), (">",), None, span,
+                            spelling="fires")
 
     def tolerance(self, meta: Meta, c: list[Any]) -> m.Expr:
         return c[0]  # type: ignore[no-any-return]

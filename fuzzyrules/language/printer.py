@@ -14,8 +14,10 @@ from .. import model as m
 if TYPE_CHECKING:
     from ..rule_base import RuleBase
 
-__all__ = ["dumps", "format_antecedent", "format_domain", "format_expectation", "format_expr",
-           "format_number", "format_rule"]
+__all__ = ["FIRES", "dumps", "format_antecedent", "format_domain", "format_expectation",
+           "format_expr", "format_number", "format_rule"]
+
+FIRES = "expect some rule fires everywhere"  # the readable spelling of `expect coverage > 0`
 
 _PRECEDENCE = {"+": 1, "-": 1, "*": 2, "/": 2, "^": 4}
 _UNARY = 3
@@ -157,11 +159,17 @@ def format_domain(s: m.Simplex) -> str:
     return f"domain simplex({', '.join(s.members)}{', ...' if s.partial else ''})"
 
 
-def format_expectation(e: m.Expectation) -> str:
+def format_expectation(e: m.Claim) -> str:
+    """An ``expect`` line as written: a comparison, a monotonicity or the rule-firing claim."""
+    within = f" within {format_number(e.tolerance)}" if e.tolerance else ""
+    if isinstance(e, m.Monotonic):
+        direction = "increasing" if e.increasing else "decreasing"
+        return f"expect {e.output} {direction} in {e.input}{within}"
+    if e.spelling == "fires":
+        return FIRES
     parts = [format_expr(e.operands[0])]
     for op, operand in zip(e.operators, e.operands[1:], strict=True):
         parts += [op, format_expr(operand)]
-    within = f" within {format_number(e.tolerance)}" if e.tolerance else ""
     return f"expect {' '.join(parts)}{within}"
 
 

@@ -111,7 +111,7 @@ class _Builder:
         conjunction = self.operator("and", CONJUNCTIONS, "min")
         disjunction = self.operator("or", DISJUNCTIONS, "max")
         statements = RuleStatements(self)
-        expectations: list[m.Expectation] = []
+        expectations: list[m.Claim] = []
         blocks: dict[str, m.RuleBlock] = {}
         block: str | None = None
         for statement in self.doc.statements:
@@ -124,6 +124,8 @@ class _Builder:
                     rules.extend(statements.table(statement))
                 elif isinstance(statement, t.ExpectDecl):
                     expectations.append(statements.expectation(statement))
+                elif isinstance(statement, t.MonotoneDecl):
+                    expectations.append(statements.monotonic(statement))
         return RuleBase(
             name=self.system.name.name if self.system else None,
             inputs=tuple(self.inputs.values()),

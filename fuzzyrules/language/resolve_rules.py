@@ -240,16 +240,46 @@ class RuleStatements:
     # --- expectations ------------------------------------------------------------------
 
     def expectation(self, s: t.ExpectDecl) -> m.Expectation:
+        """A comparison; a bare output name makes it a claim about every point."""
         for operand in s.operands:
             self.check_expect_expr(operand)
-        tolerance = self.owner.value(s.tolerance) if s.tolerance is not None else 0.0
-        if tolerance < 0:
-            raise self.owner.error(s.tolerance.span if s.tolerance else s.span, "FR207",
-                                   f"tolerance must not be negative, found {tolerance:g}")
-        if not any(any(self._calls(o)) or _mentions_coverage(o) for o in s.operands):
+        tolerance = self._tolerance(s.tolerance, s.span)
+        outputs = {*self.owner.outputs, COVERAGE}
+        if not any(any(self._calls(o)) or _mentioned(o, outputs) for o in s.operands):
             raise self.owner.error(s.span, "FR302", "an expectation compares outputs or "
                                    "'coverage': call one, e.g. 'reward(free=1)'")
-        return m.Expectation(s.operands, s.operators, tolerance, span=s.span)
+        return m.Expectation(s.operands, s.operators, tolerance, span=s.span,
+                             spelling=s.spelling)
+
+    def monotonic(self, s: t.MonotoneDecl) -> m.Monotonic:
+        """``expect y increasing in x``: an output, and one scalar input or array element."""
+        if s.output.name not in self.owner.outputs:
+            raise self.owner.error(s.output.span, "FR104", f"unknown output '{s.output.name}'"
+                                   f"{did_you_mean(s.output.name, self.owner.outputs)}")
+        name = self._element(s.input) if isinstance(s.input, m.Indexed) else s.input.name
+        if name in self.owner.arrays:
+            first = ", ".join(["0"] * len(self.shapes[name]))
+            raise self.owner.error(s.input.span, "FR102", f"'{name}' is an input array: name "
+                                   f"one element, e.g. '{name}[{first}]'")
+        if name not in self.owner.inputs:
+            names = [n for n in self.owner.inputs if "[" not in n]
+            raise self.owner.error(s.input.span, "FR102", f"unknown input '{name}'"
+                                   f"{did_you_mean(name, names)}")
+        tolerance = self._tolerance(s.tolerance, s.span)
+        return m.Monotonic(s.output.name, name, s.increasing, tolerance, s.span)
+
+    def _tolerance(self, expr: m.Expr | None, span: Span) -> float:
+        tolerance = self.owner.value(expr) if expr is not None else 0.0
+        if tolerance < 0:
+            raise self.owner.error(expr.span if expr else span, "FR207",
+                                   f"tolerance must not be negative, found {tolerance:g}")
+        return tolerance
+
+    def _element(self, target: m.Indexed) -> str:
+        try:
+            return element_name(target, self.owner.constant_values, self.shapes)
+        except ExprError as exc:
+            raise self._fail(exc) from None
 
     def _calls(self, e: m.Expr) -> Iterator[m.Call]:
         if isinstance(e, m.Call) and e.func in self.owner.outputs:
@@ -266,8 +296,9 @@ class RuleStatements:
                                    f"{did_you_mean(e.func, [*self.owner.outputs, *FUNCTIONS])}")
         if isinstance(e, (m.Name, m.Indexed)):
             known = self.owner.constant_values
-            if isinstance(e, m.Name) and (e.name in known or e.name in EXPECT_NAMES):
-                return
+            if isinstance(e, m.Name) and (e.name in known or e.name in EXPECT_NAMES
+                                          or e.name in self.owner.outputs):
+                return  # a bare output: its value at every point of the domain
             raise self.owner.error(e.span, "FR103", "an expectation uses constants and output "
                                    "calls; give inputs as arguments, e.g. 'reward(free=1)'")
         for child in _children(e):
@@ -281,10 +312,7 @@ class RuleStatements:
                                        f"'{call.func}(input=value, ...)'")
             target = arg.target
             if isinstance(target, m.Indexed):
-                try:
-                    name = element_name(target, self.owner.constant_values, self.shapes)
-                except ExprError as exc:
-                    raise self._fail(exc) from None
+                name = self._element(target)
             elif target.name in self.owner.inputs or target.name in self.owner.arrays:
                 name = target.name
             else:
@@ -313,12 +341,6 @@ def _mentioned(e: m.Expr, names: set[str]) -> m.Name | None:
     if isinstance(e, m.Name) and e.name in names:
         return e
     return next((found for c in _children(e) if (found := _mentioned(c, names))), None)
-
-
-def _mentions_coverage(e: m.Expr) -> bool:
-    if isinstance(e, m.Name):
-        return e.name == COVERAGE
-    return any(_mentions_coverage(c) for c in _children(e))
 
 
 def _cells(rows: tuple[tuple[t.TableCell, ...], ...]) -> Iterator[tuple[int, int, t.TableCell]]:

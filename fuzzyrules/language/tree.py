@@ -7,9 +7,10 @@ back with its comments. Expressions and antecedents are the model's own node typ
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 from ..errors import Span
-from ..model import Antecedent, Expr
+from ..model import Antecedent, Expr, Indexed, Name
 
 __all__ = [
     "BlockDecl",
@@ -21,6 +22,7 @@ __all__ = [
     "ExpectDecl",
     "Ident",
     "InputDecl",
+    "MonotoneDecl",
     "Option",
     "OutputDecl",
     "RuleDecl",
@@ -171,8 +173,23 @@ class DomainDecl:
 
 @dataclass(frozen=True)
 class ExpectDecl:
+    """A comparison; ``spelling`` ``"fires"`` is ``expect some rule fires everywhere``, parsed
+    as the ``coverage > 0`` it means."""
+
     operands: tuple[Expr, ...]
     operators: tuple[str, ...]
+    tolerance: Expr | None
+    span: Span
+    spelling: Literal["compare", "fires"] = "compare"
+
+
+@dataclass(frozen=True)
+class MonotoneDecl:
+    """``expect reward increasing in target [within tol]``."""
+
+    output: Ident
+    increasing: bool
+    input: Name | Indexed
     tolerance: Expr | None
     span: Span
 
@@ -187,7 +204,7 @@ class BlockDecl:
 
 
 Statement = (BlockDecl | SystemDecl | ConstDecl | TermsDecl | InputDecl | OutputDecl
-             | SettingDecl | RuleDecl | TableDecl | DomainDecl | ExpectDecl)
+             | SettingDecl | RuleDecl | TableDecl | DomainDecl | ExpectDecl | MonotoneDecl)
 
 
 @dataclass(frozen=True)

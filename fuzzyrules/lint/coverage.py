@@ -8,33 +8,16 @@ from collections.abc import Iterator
 import numpy as np
 
 from .. import model as m
-from ..analysis.coverage import coverage_by_output
+from ..analysis.coverage import coverage_by_output, point_text
 from ..analysis.expectations import expected_coverage
 from ..engine.membership import FAMILIES, FloatArray
 from ..errors import Severity, Span
 from ..language import tree as t
-from ..rule_base import RuleBase
 from .check import Finding, LintContext, check
 
 __all__ = ["coverage_gap", "indistinguishable_terms", "not_epsilon_complete"]
 
 _UNIVERSE_SAMPLES = 1001
-
-
-def _point_text(rb: RuleBase, point: dict[str, float]) -> str:
-    """``x=0.25, y=1``; an input array whose elements are all equal shows once: ``cell=0``."""
-    parts: list[str] = []
-    shown: set[str] = set()
-    for v in rb.inputs:
-        if v.array is None:
-            parts.append(f"{v.name}={point[v.name]:.4g}")
-        elif v.array not in shown:
-            shown.add(v.array)
-            elements = [e.name for e in rb.inputs if e.array == v.array]
-            values = {point[e] for e in elements}
-            parts.extend([f"{v.array}={values.pop():.4g}"] if len(values) == 1
-                         else (f"{e}={point[e]:.4g}" for e in elements))
-    return ", ".join(parts)
 
 
 @check("FR310", "coverage-gap", severity=Severity.WARNING)
@@ -58,7 +41,7 @@ def coverage_gap(ctx: LintContext) -> Iterator[Finding]:
     for name, worst in coverage_by_output(rb, ctx.options.samples).items():
         output = rb.output(name)
         if worst.below(threshold):
-            where = _point_text(rb, worst.point)
+            where = point_text(rb, worst.point)
             fires = (f"no rule for '{output.name}' fires" if worst.minimum == 0 else
                      f"the strongest rule for '{output.name}' fires at only {worst.minimum:.3g}")
             yield Finding(output.span, f"coverage gap: {fires} at {where}, below {limit}")

@@ -140,6 +140,10 @@ def _expressions(s: t.Statement) -> Iterator[m.Expr]:
         yield from s.operands
         if s.tolerance is not None:
             yield s.tolerance
+    elif isinstance(s, t.MonotoneDecl):
+        yield s.input
+        if s.tolerance is not None:
+            yield s.tolerance
     for u in universes:
         if u is not None:
             yield from (u.low, u.high)

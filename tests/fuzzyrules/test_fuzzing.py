@@ -17,7 +17,8 @@ from tests.conftest import RULEBASES
 SHIPPED = {p.name: p.read_text() for p in sorted(RULEBASES.glob("*.rules"))}
 KEYWORDS = ["if", "then", "and", "or", "not", "is", "rule", "const", "terms", "input",
             "output", "table", "domain", "expect", "block", "with", "on", "deg", "(", ")", "[",
-            "]", ":", ",", "=", "\\\n", "\n", "#", "...", "1e309", "-", "^", "very"]
+            "]", ":", ",", "=", "\\\n", "\n", "#", "...", "1e309", "-", "^", "very", "in",
+            "increasing", "decreasing", "some", "fires", "everywhere"]
 
 
 def answered(text: str) -> None:

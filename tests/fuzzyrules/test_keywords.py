@@ -17,7 +17,10 @@ GRAMMAR = Path(fuzzyrules.__file__).parent / "language" / "grammar.lark"
 def test_keywords_are_the_grammars_literal_words() -> None:
     quoted = set(re.findall(r'"([A-Za-z_]\w*)"', GRAMMAR.read_text(encoding="utf-8")))
     assert quoted == KEYWORDS
-    assert {"system", "if", "then", "and", "or", "not", "deg", "within", "block"} <= KEYWORDS
+    assert {"system", "const", "terms", "on", "input", "output", "and", "or",
+                        "block", "rule", "if", "then", "with", "table", "labels", "domain",
+                        "expect", "within", "is", "not", "deg", "in", "increasing",
+                        "decreasing", "some", "fires", "everywhere"} == KEYWORDS
     assert KEYWORDS | {COVERAGE} == RESERVED
 
 
