@@ -23,6 +23,7 @@ from ..language.arithmetic import BUILTINS, FUNCTIONS, element_name, evaluate
 from ..language.printer import format_expectation, format_expr
 from ..rule_base import RuleBase
 from .claims import (
+    NEGATED,
     Counterexample,
     input_range,
     is_pointwise,
@@ -32,7 +33,8 @@ from .claims import (
 )
 from .coverage import DEFAULT_SAMPLES, Coverage, checked_points, coverage_by_output
 
-__all__ = ["Outcome", "SampledOutcome", "check_expectations", "expected_coverage"]
+__all__ = ["Outcome", "SampledOutcome", "check_claim", "check_expectations", "coverage_floor",
+           "expected_coverage", "operand_values"]
 
 _ORDER: dict[str, Callable[[float, float], bool]] = {
     "<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge,
@@ -73,6 +75,19 @@ class Outcome:
         if self.expectation.tolerance and {"==", "!="} & set(self.expectation.operators):
             parts.append(f"within {self.expectation.tolerance:g}")
         return " ".join(parts)
+
+    @property
+    def counterexample(self) -> Counterexample | None:
+        """The failure as the pytest plugin words it; no point, since the line gives every
+        input (the rest are 0)."""
+        if self.error is not None:
+            return Counterexample("", self.error.message)
+        if self.failed_at is None:
+            return None
+        k = self.failed_at
+        op = self.expectation.operators[k]
+        within = f" within {self.expectation.tolerance:g}" if op in ("==", "!=") else ""
+        return Counterexample("", f"{self._shown(k)} {NEGATED[op]} {self._shown(k + 1)}{within}")
 
     def message(self) -> str:
         ops = self.expectation.operators
@@ -127,22 +142,34 @@ def check_expectations(rb: RuleBase, engine: Engine | None = None, *,
     `coverage_by_output` already measured, so it is not sampled again. Claims about every
     point are judged on the grid and random points coverage samples."""
     evaluator = _Evaluator(rb, engine or rb.compile(), samples, coverage)
-    outcomes: list[Outcome | SampledOutcome] = []
-    for expectation in rb.expectations:
-        if isinstance(expectation, m.Monotonic) or is_pointwise(expectation,
-                                                                evaluator.engine.outputs):
-            outcomes.append(_sampled(rb, expectation, evaluator, samples))
-            continue
-        try:
-            values = tuple(evaluator.value(o) for o in expectation.operands)
-        except InputError as exc:
-            outcomes.append(Outcome(expectation, (), None, exc))
-            continue
-        failed = next((k for k, op in enumerate(expectation.operators)
-                       if not _holds(op, values[k], values[k + 1], expectation.tolerance)),
-                      None)
-        outcomes.append(Outcome(expectation, values, failed))
-    return outcomes
+    return [_check(rb, e, evaluator) for e in rb.expectations]
+
+
+def check_claim(rb: RuleBase, claim: m.Claim, engine: Engine | None = None, *,
+                samples: int = DEFAULT_SAMPLES,
+                coverage: Mapping[str, Coverage] | None = None) -> Outcome | SampledOutcome:
+    """One ``expect`` line of ``rb``, as `check_expectations` judges it."""
+    return _check(rb, claim, _Evaluator(rb, engine or rb.compile(), samples, coverage))
+
+
+def operand_values(rb: RuleBase, engine: Engine | None = None, *,
+                   samples: int = DEFAULT_SAMPLES,
+                   coverage: Mapping[str, Coverage] | None = None
+                   ) -> Callable[[m.Expr], float]:
+    """The value of an operand that names no bare output: calls, constants, ``coverage``."""
+    return _Evaluator(rb, engine or rb.compile(), samples, coverage).value
+
+
+def _check(rb: RuleBase, claim: m.Claim, evaluator: _Evaluator) -> Outcome | SampledOutcome:
+    if isinstance(claim, m.Monotonic) or is_pointwise(claim, evaluator.engine.outputs):
+        return _sampled(rb, claim, evaluator, evaluator.samples)
+    try:
+        values = tuple(evaluator.value(o) for o in claim.operands)
+    except InputError as exc:
+        return Outcome(claim, (), None, exc)
+    failed = next((k for k, op in enumerate(claim.operators)
+                   if not _holds(op, values[k], values[k + 1], claim.tolerance)), None)
+    return Outcome(claim, values, failed)
 
 
 def _sampled(rb: RuleBase, claim: m.Claim, evaluator: _Evaluator, samples: int
@@ -166,11 +193,19 @@ def expected_coverage(rb: RuleBase) -> float | None:
     """The threshold a file states with ``expect coverage >= t`` (or ``expect some rule fires
     everywhere``: 0), if it states one."""
     for expectation in rb.expectations:
-        if isinstance(expectation, m.Monotonic):
-            continue
-        ops, operands = expectation.operators, expectation.operands
-        if len(ops) == 1 and ops[0] in (">=", ">") and operands[0] == m.Name("coverage"):
-            return evaluate(operands[1], {c.name: c.value for c in rb.constants})
+        floor = coverage_floor(rb, expectation)
+        if floor is not None:
+            return floor[0]
+    return None
+
+
+def coverage_floor(rb: RuleBase, claim: m.Claim) -> tuple[float, bool] | None:
+    """``(t, strict)`` when ``claim`` is ``coverage >= t`` (``coverage > t``: strict)."""
+    if isinstance(claim, m.Monotonic):
+        return None
+    ops, operands = claim.operators, claim.operands
+    if len(ops) == 1 and ops[0] in (">=", ">") and operands[0] == m.Name("coverage"):
+        return evaluate(operands[1], {c.name: c.value for c in rb.constants}), ops[0] == ">"
     return None
 
 

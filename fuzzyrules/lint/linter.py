@@ -25,7 +25,7 @@ from .check import LintContext, LintOptions
 from .registry import CHECKS
 
 __all__ = ["LintOptions", "Report", "code_severity", "lint_file", "lint_paths", "lint_text",
-           "rule_files"]
+           "rule_files", "suppressed"]
 
 # flake8's form: a bare ``noqa``, or ``noqa:`` and codes; text after the codes is free.
 _NOQA = re.compile(r"#\s*(?i:noqa)\b(?::\s*(?P<codes>[A-Z]+[0-9]+\b(?:[\s,]+[A-Z]+[0-9]+\b)*))?")
@@ -114,6 +114,11 @@ def code_severity(code: str) -> Severity:
 
 def _selected(diagnostics: Iterable[Diagnostic], options: LintOptions) -> list[Diagnostic]:
     return sorted((d for d in diagnostics if options.enabled(d.code)), key=Diagnostic.sort_key)
+
+
+def suppressed(doc: t.Document, line: int, code: str) -> bool:
+    """Whether a ``# noqa`` comment on ``line`` of ``doc`` suppresses ``code`` there."""
+    return _suppressed(Diagnostic(doc.path, line, 1, line, 2, code, ""), _noqa(doc))
 
 
 def _noqa(doc: t.Document) -> dict[int, tuple[str, ...] | None]:
