@@ -215,7 +215,7 @@ def results_table(rows: list[dict[str, Any]], planners: list[str]) -> str:
     """A markdown table, one row per planner; failed rows (an ``error``) count as failures
     and are left out of the measurements."""
     lines = ["| planner | episodes | success | reached | collisions | SPL | path / oracle | "
-             "danger m | decision ms | errors |", "|---|" + "---:|" * 9]
+             "danger m | needless danger m | decision ms | errors |", "|---|" + "---:|" * 10]
     for planner in planners:
         mine = [m for m in rows if m["planner"] == planner]
         if not mine:
@@ -230,6 +230,7 @@ def results_table(rows: list[dict[str, Any]], planners: list[str]) -> str:
             f"{len(reached) / len(mine):.0%} | {sum(m['collisions'] for m in ran)} | "
             f"{statistics.mean(m['spl'] for m in mine):.2f} | "
             f"{_mean(ratio):.2f} | {_mean([m['danger_length_m'] for m in ran]):.2f} | "
+            f"{_mean([m['needless_danger_m'] for m in ran]):.2f} | "
             f"{statistics.median(m['decision_ms_median'] for m in ran) if ran else math.nan:.2f}"
             f" | {len(mine) - len(ran)} |")
     return "\n".join(lines) + "\n"

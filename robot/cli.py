@@ -93,6 +93,9 @@ def _episode_options(p: argparse.ArgumentParser) -> None:
                    metavar="NAME=PATH", help="run with an edited rule file, e.g. "
                                              "reward=my_reward.rules (repeatable)")
     p.add_argument("--max-steps", type=_integer(1), help="step limit (default: the scenario's)")
+    p.add_argument("--stuck-steps", type=_integer(1),
+                   help="stop when the goal got no nearer by 5 cm for this many steps "
+                        "(default: the scenario's)")
     noise = p.add_argument_group("noise (default: the scenario's)")
     noise.add_argument("--image-sigma", type=_noise("image_sigma"),
                        help="pixel noise, 8-bit levels")

@@ -42,6 +42,7 @@ def options(args: argparse.Namespace, planners: list[str], *,
     for planner in planners:
         load_rulebases(planner, rulebases)
     return EpisodeOptions(resolution=args.resolution, seed=args.seed, max_steps=args.max_steps,
+                          stuck_steps=args.stuck_steps,
                           image_sigma=args.image_sigma, salt_pepper=args.salt_pepper,
                           brightness=args.brightness, slip=args.slip,
                           odometry_drift=args.odometry_drift,

@@ -176,9 +176,18 @@ class Noise:
     seed: int = 0
 
 
+DEFAULT_MAX_STEPS = 600
+DEFAULT_STUCK_STEPS = 80
+
+
 @dataclass(frozen=True)
 class Limits:
-    max_steps: int = 600
+    """When an episode gives up; a room whose way on leads away from the goal for long (a free
+    detour, a trap to back out of) needs a larger ``stuck_steps`` than the default."""
+
+    max_steps: int = DEFAULT_MAX_STEPS
+    stuck_steps: int = DEFAULT_STUCK_STEPS
+    """Stop when the goal got no nearer (by 5 cm) for this many decisions."""
 
 
 @dataclass(frozen=True)
@@ -393,7 +402,7 @@ def parse_scenario(data: Any, source: str = "<dict>", name: str = "unnamed") -> 
     start = r.mapping(top["start"], "start", ("x", "y", "yaw"), required=("x", "y"))
     goal = r.mapping(top["goal"], "goal", ("x", "y", "radius"), required=("x", "y"))
     noise = r.mapping(top.get("noise", {}), "noise", ("image_sigma", "slip", "seed"))
-    limits = r.mapping(top.get("limits", {}), "limits", ("max_steps",))
+    limits = r.mapping(top.get("limits", {}), "limits", ("max_steps", "stuck_steps"))
     width, height = r.numbers(arena["size"], "arena.size", 2, positive=True)
     if width * height > MAX_ARENA_AREA:
         r.fail("arena.size", f"{width!r} x {height!r} m is more than the {MAX_ARENA_AREA:g} m2 "
@@ -412,7 +421,9 @@ def parse_scenario(data: Any, source: str = "<dict>", name: str = "unnamed") -> 
         noise=Noise(r.number(noise.get("image_sigma", 0.0), "noise.image_sigma", 0.0),
                     r.number(noise.get("slip", 0.0), "noise.slip", 0.0),
                     r.integer(noise.get("seed", 0), "noise.seed", 0)),
-        limits=Limits(r.integer(limits.get("max_steps", 600), "limits.max_steps", 1)),
+        limits=Limits(
+            r.integer(limits.get("max_steps", DEFAULT_MAX_STEPS), "limits.max_steps", 1),
+            r.integer(limits.get("stuck_steps", DEFAULT_STUCK_STEPS), "limits.stuck_steps", 1)),
         source=source,
     )
     _check_places(r, scenario)

@@ -199,7 +199,7 @@ def dump_scenario(scenario: Scenario, comment: str | None = None) -> str:
         *_section("obstacles", s.obstacles),
         *_section("danger", s.danger),
         f"noise: {{image_sigma: {_num(n.image_sigma)}, slip: {_num(n.slip)}, seed: {n.seed}}}",
-        f"limits: {{max_steps: {s.limits.max_steps}}}",
+        f"limits: {{max_steps: {s.limits.max_steps}, stuck_steps: {s.limits.stuck_steps}}}",
     ]
     return "\n".join(lines) + "\n"
 

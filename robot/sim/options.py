@@ -31,7 +31,7 @@ class EpisodeOptions:
     resolution: str = "160x120"
     seed: int | None = None
     max_steps: int | None = None
-    stuck_steps: int = 80  # stop when the goal got no nearer (by 5 cm) for this many steps
+    stuck_steps: int | None = None  # goal no nearer (by 5 cm) for this many steps: stop
     image_sigma: float | None = None
     salt_pepper: float = 0.0  # fraction of pixels set to black or white
     brightness: float = 1.0  # light level: the rendered colours are scaled by it

@@ -18,21 +18,22 @@ from typing import Any
 
 import numpy as np
 
-from ..core.maps import UnreachableError, oracle_path
 from ..core.nao import CameraSpec
 from ..core.scenario import Pose, Scenario
 from ..planners.base import Observation, Planner
 from ..vision import VisionPipeline, VisionStages, rgb_to_yuyv
 from .camera import add_image_noise, add_salt_and_pepper, dim
 from .options import EpisodeOptions
+from .scoring import References
 from .walk import WalkModel, relative, walk_step
 from .world import World
 
 __all__ = ["METRICS", "EpisodeOptions", "EpisodeResult", "StepRecord", "run_episode"]
 
 METRICS = ("scenario", "planner", "reached", "stop_reason", "collisions", "contact_steps",
-           "steps", "path_length_m", "danger_length_m", "oracle_length_m", "spl",
-           "final_distance_m", "decision_ms_median", "wall_s", "seed", "resolution", "rulebases")
+           "steps", "path_length_m", "danger_length_m", "needless_danger_m", "oracle_length_m",
+           "free_oracle_length_m", "spl", "final_distance_m", "decision_ms_median", "wall_s",
+           "seed", "resolution", "rulebases")
 """The keys of `EpisodeResult.metrics`, in order: the columns of ``robot-nav bench``'s CSV."""
 
 
@@ -87,6 +88,7 @@ def _walk(scenario: Scenario, planner: Planner, vision: VisionPipeline, world: W
     model = WalkModel(slip=scenario.noise.slip if options.slip is None else options.slip,
                       odom_yaw_drift=options.odometry_drift)
     max_steps = options.max_steps or scenario.limits.max_steps
+    stuck_steps = options.stuck_steps or scenario.limits.stuck_steps
     planner.reset()
     decoder = vision.config.decoder
     goal = relative(scenario.start, scenario.goal.x, scenario.goal.y)
@@ -118,7 +120,7 @@ def _walk(scenario: Scenario, planner: Planner, vision: VisionPipeline, world: W
             best, since_best = distance, 0
         else:
             since_best += 1
-            if since_best >= options.stuck_steps:
+            if since_best >= stuck_steps:
                 reason = "stuck"
                 break
     wall = time.perf_counter() - started
@@ -134,11 +136,9 @@ def _result(scenario: Scenario, planner: str, seed: int, records: list[StepRecor
                  for a, b in itertools.pairwise(poses))
     contacts = [r.contact for r in records]
     events = sum(1 for k, c in enumerate(contacts) if c and (k == 0 or not contacts[k - 1]))
-    try:
-        oracle = oracle_path(scenario)
-        oracle_points, oracle_length = oracle.points, oracle.length_m
-    except UnreachableError:
-        oracle_points, oracle_length = None, math.nan
+    refs = References.of(scenario)
+    oracle_points = None if refs.oracle is None else refs.oracle.points
+    oracle_length = math.nan if refs.oracle is None else refs.oracle.length_m
     reached = reason == "reached"
     spl = (oracle_length / max(path, oracle_length)) if reached and oracle_length > 0 else 0.0
     final = poses[-1]
@@ -152,7 +152,9 @@ def _result(scenario: Scenario, planner: str, seed: int, records: list[StepRecor
         "steps": len(records),
         "path_length_m": round(path, 4),
         "danger_length_m": round(danger, 4),
+        "needless_danger_m": round(refs.needless_danger(danger), 4),
         "oracle_length_m": round(oracle_length, 4),
+        "free_oracle_length_m": None if refs.free is None else round(refs.free.length_m, 4),
         "spl": round(spl, 4),
         "final_distance_m": round(math.hypot(scenario.goal.x - final.x,
                                              scenario.goal.y - final.y), 4),

@@ -39,7 +39,7 @@ def test_an_error_in_a_worker_becomes_a_failed_row(tmp_path: Path) -> None:
     assert row["error"] == (
         "InputError: FR301 no rule fired for output 'reward' at obstacle=1, danger=0, free=0, "
         "target=0, and the output has no default; declare one, e.g. ', default 0'")
-    assert "| fuzzy-mdp | 1 | 0% | 0% | 0 | 0.00 | nan | nan | nan | 1 |" in result.stdout
+    assert "| fuzzy-mdp | 1 | 0% | 0% | 0 | 0.00 | nan | nan | nan | nan | 1 |" in result.stdout
 
 
 def test_an_episode_over_its_time_limit_becomes_a_failed_row(tmp_path: Path) -> None:

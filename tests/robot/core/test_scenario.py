@@ -76,7 +76,13 @@ def test_optional_keys_take_defaults_and_the_file_stem_names_it(tmp_path):
     path.write_text("arena: {size: [3, 2]}\nstart: {x: -1, y: 0}\ngoal: {x: 1, y: 0}\n")
     s = load_scenario(path)
     assert (s.name, s.source, s.goal.radius, s.start.yaw) == ("tiny", str(path), 0.2, 0.0)
-    assert s.obstacles == () and s.danger == () and s.limits.max_steps == 600
+    assert s.obstacles == () and s.danger == () and s.limits == Limits(600, 80)
+
+
+def test_limits_set_both_step_counts():
+    s = parse_scenario(minimal(limits={"max_steps": 1500, "stuck_steps": 300}))
+    assert s.limits == Limits(max_steps=1500, stuck_steps=300)
+    assert parse_scenario(minimal(limits={"stuck_steps": 5})).limits == Limits(600, 5)
 
 
 @pytest.mark.parametrize(("data", "message"), [
@@ -110,6 +116,12 @@ def test_optional_keys_take_defaults_and_the_file_stem_names_it(tmp_path):
     (minimal(noise={"slip": -0.1}), "x.yaml: noise.slip: expected a number >= 0, found -0.1"),
     (minimal(limits={"max_steps": 0}),
      "x.yaml: limits.max_steps: expected an integer >= 1, found 0"),
+    (minimal(limits={"stuck_steps": 0}),
+     "x.yaml: limits.stuck_steps: expected an integer >= 1, found 0"),
+    (minimal(limits={"stuck_steps": 2.5}),
+     "x.yaml: limits.stuck_steps: expected an integer, found 2.5"),
+    (minimal(limits={"stuck": 200}),
+     "x.yaml: limits.stuck: unknown key (expected max_steps, stuck_steps)"),
     ({"arena": {"size": [6, 4]}, "goal": {"x": 1, "y": 0}}, "x.yaml: start: missing required key"),
     ([1, 2], "x.yaml: expected a mapping, found a list of 2"),
 ])

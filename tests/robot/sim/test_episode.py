@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import json
 import re
@@ -12,7 +13,7 @@ import pytest
 from robot.cli import main
 from robot.core.motion import Move
 from robot.core.nao import CameraSpec
-from robot.core.scenario import Scenario, load_scenario
+from robot.core.scenario import Limits, Scenario, load_scenario
 from robot.episodes import run_named
 from robot.planners import Observation
 from robot.sim.runner import EpisodeOptions, run_episode
@@ -73,6 +74,8 @@ def test_a_bad_rule_file_is_reported_before_the_episode(tmp_path: Path,
     (["run", "x.yaml", "--out", "x", "--rulebase", "speed=a.rules"], 2,
      "expected NAME=PATH with NAME one of reward, heading, linguistic"),
     (["bench", "--planner", "mdp", "--out", "x"], 2, "no scenarios"),
+    (["run", "x.yaml", "--out", "x", "--stuck-steps", "0"], 2,
+     "argument --stuck-steps: expected an integer >= 1, found 0"),
     (["generate", "--seed", "1", "--count", "0", "--out", "x"], 2,
      "argument --count: expected an integer >= 1, found 0"),
     (["bench", "--generate", "3:0", "--planner", "mdp", "--out", "x"], 2,
@@ -148,6 +151,7 @@ def test_generate_writes_solvable_scenarios_that_load(tmp_path: Path) -> None:
     ({"resolution": "100x100"}, "resolution: expected one of 160x120"),
     ({"seed": -1}, "seed: expected an integer >= 0, found -1"),
     ({"max_steps": 0}, "max_steps: expected an integer >= 1, found 0"),
+    ({"stuck_steps": 0}, "stuck_steps: expected an integer >= 1, found 0"),
     ({"image_sigma": float("nan")}, "image_sigma: expected a finite number in [0, inf]"),
     ({"salt_pepper": 1.5}, "salt_pepper: expected a finite number in [0, 1], found 1.5"),
     ({"slip": -0.1}, "slip: expected a finite number in [0, 1], found -0.1"),
@@ -201,3 +205,28 @@ def test_an_episode_runs_the_parts_it_is_given_and_leaves_the_world_open() -> No
 def test_a_world_of_another_scenario_is_refused() -> None:
     with World(scenario("fig08")) as world, pytest.raises(ValueError, match="fig08"):
         run_episode(scenario("fig06"), Straight(), world=world)
+
+
+class Still:
+    """A planner of the test's own: turns on the spot, so the goal never gets nearer."""
+
+    name = "still"
+
+    def reset(self) -> None:
+        pass
+
+    def decide(self, observation: Observation) -> Move:
+        return Move(0.0, 0.0, 0.1)
+
+
+def test_the_scenario_sets_when_an_episode_is_stuck_and_the_option_overrides_it() -> None:
+    s = dataclasses.replace(scenario("fig06"), limits=Limits(max_steps=50, stuck_steps=4))
+    with World(s) as world:
+        own = run_episode(s, Still(), world=world)
+        given = run_episode(s, Still(), world=world, options=EpisodeOptions(stuck_steps=2))
+    # the first decision sets the best distance; then N decisions with no progress stop it
+    assert (own.stop_reason, len(own.steps)) == ("stuck", 1 + 4)
+    assert (given.stop_reason, len(given.steps)) == ("stuck", 1 + 2)
+    # fig06 has no danger: the free way is the oracle's, and no danger is needless
+    m = own.metrics
+    assert m["free_oracle_length_m"] == m["oracle_length_m"] and m["needless_danger_m"] == 0.0
