@@ -19,6 +19,7 @@ from .core.nao import RESOLUTIONS
 from .core.scenario import ScenarioError
 from .planners import PLANNERS
 from .rulebases import NAMES as RULEBASE_NAMES
+from .sim.families import FAMILIES
 from .sim.options import NOISE_BOUNDS
 
 __all__ = ["main", "run"]
@@ -138,6 +139,8 @@ def _parser() -> argparse.ArgumentParser:
                        help="which episodes get a path.png")
     _episode_options(bench)
     gen = commands.add_parser("generate", help="write solvable random scenarios")
+    gen.add_argument("--family", choices=list(FAMILIES),
+                     help="variants of one known failure class (default: rooms of every kind)")
     gen.add_argument("--seed", type=_integer(0), required=True)
     gen.add_argument("--count", type=_integer(1, MAX_GENERATE), required=True,
                      help=f"how many, at most {MAX_GENERATE} (each is written as it is drawn)")

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Iterator
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +14,7 @@ from .core.maps import oracle_path
 from .core.scenario import Scenario, load_scenario
 from .episodes import run_named
 from .planners import RULEBASES, load_rulebases
+from .sim.families import family_name, generate_family
 from .sim.generate import generate_scenario, scenario_name, write_scenarios
 from .sim.runner import EpisodeOptions
 
@@ -100,7 +102,11 @@ def run(args: argparse.Namespace) -> int:
 def generate(args: argparse.Namespace) -> int:
     """Write the scenarios one by one as they are drawn, after making sure none exists."""
     out = Path(args.out)
-    paths = [out / f"{scenario_name(args.seed, i)}.yaml" for i in range(args.count)]
+    if args.family is None:
+        name, draw = scenario_name, generate_scenario
+    else:
+        name, draw = partial(family_name, args.family), partial(generate_family, args.family)
+    paths = [out / f"{name(args.seed, i)}.yaml" for i in range(args.count)]
     existing = [p for p in paths if p.exists()]
     if existing and not args.force:
         raise CommandError(f"{existing[0]} exists ({len(existing)} of the {args.count} files "
@@ -109,7 +115,7 @@ def generate(args: argparse.Namespace) -> int:
     def drawn() -> Iterator[Scenario]:
         for i in range(args.count):
             print(f"\rdrawing {i + 1}/{args.count}", end="", file=sys.stderr, flush=True)
-            yield generate_scenario(args.seed, i)
+            yield draw(args.seed, i)
         print(file=sys.stderr)
 
     written = write_scenarios(drawn(), out)

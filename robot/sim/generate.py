@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
@@ -30,8 +30,8 @@ from robot.core.scenario import (
     parse_scenario,
 )
 
-__all__ = ["KINDS", "dump_scenario", "generate_scenario", "generate_scenarios",
-           "scenario_name", "write_scenarios"]
+__all__ = ["KINDS", "draw_until", "dump_scenario", "generate_scenario", "generate_scenarios",
+           "random_obstacle", "rounded", "scenario_name", "write_scenarios"]
 
 KINDS = ("only-passage", "bypass", "mixed")
 MAX_ATTEMPTS = 200
@@ -54,16 +54,22 @@ def generate_scenario(seed: int, index: int) -> Scenario:
     """One scenario of kind ``KINDS[index % 3]``, redrawn until it meets its kind's test."""
     rng = np.random.default_rng([seed, index])
     kind = KINDS[index % len(KINDS)]
-    name = scenario_name(seed, index)
+    return draw_until(lambda: _draw(rng, kind, scenario_name(seed, index)),
+                      lambda s: _fits(s, kind), f"<generated seed={seed} index={index}>")
+
+
+def draw_until(draw: Callable[[], dict[str, Any]], fits: Callable[[Scenario], bool],
+               source: str) -> Scenario:
+    """The first of up to `MAX_ATTEMPTS` draws that passes the schema and ``fits``."""
     for _ in range(MAX_ATTEMPTS):
+        data = draw()
         try:
-            scenario = parse_scenario(_draw(rng, kind, name),
-                                      source=f"<generated seed={seed} index={index}>")
+            scenario = parse_scenario(data, source=source)
         except ScenarioError:  # e.g. the start fell inside an obstacle: draw again
             continue
-        if _fits(scenario, kind):
+        if fits(scenario):
             return scenario
-    raise RuntimeError(f"{name}: no acceptable scenario in {MAX_ATTEMPTS} draws")
+    raise RuntimeError(f"{data['name']}: no acceptable scenario in {MAX_ATTEMPTS} draws")
 
 
 def _fits(s: Scenario, kind: str) -> bool:
@@ -82,17 +88,21 @@ def _fits(s: Scenario, kind: str) -> bool:
     return True
 
 
-def _r(value: float, digits: int = 2) -> float:
+def rounded(value: float, digits: int = 2) -> float:
+    """Centimetres (or ``digits``), so the YAML a scenario is written to reads back exactly."""
     return round(float(value), digits)
 
 
 def _draw(rng: np.random.Generator, kind: str, name: str) -> dict[str, Any]:
     """A candidate in the schema's own terms (degrees, lists), before any check."""
-    w, h = _r(rng.uniform(3.5, 6.0), 1), _r(rng.uniform(2.5, 4.0), 1)
-    start = (_r(-w / 2 + rng.uniform(0.4, 0.6)), _r(rng.uniform(-h / 2 + 0.5, h / 2 - 0.5)))
-    goal = (_r(w / 2 - rng.uniform(0.4, 0.6)), _r(rng.uniform(-h / 2 + 0.5, h / 2 - 0.5)))
+    w, h = rounded(rng.uniform(3.5, 6.0), 1), rounded(rng.uniform(2.5, 4.0), 1)
+    start = (rounded(-w / 2 + rng.uniform(0.4, 0.6)),
+             rounded(rng.uniform(-h / 2 + 0.5, h / 2 - 0.5)))
+    goal = (rounded(w / 2 - rng.uniform(0.4, 0.6)),
+            rounded(rng.uniform(-h / 2 + 0.5, h / 2 - 0.5)))
     bearing = math.degrees(math.atan2(goal[1] - start[1], goal[0] - start[0]))
-    obstacles = [_obstacle(rng, w, h) for _ in range(int(rng.integers(2, 2 + int(w * h / 4))))]
+    obstacles = [random_obstacle(rng, w, h)
+                 for _ in range(int(rng.integers(2, 2 + int(w * h / 4))))]
     if kind == "only-passage":
         barrier, patch = _barrier(rng, w, h, start, goal)
         obstacles += barrier
@@ -105,53 +115,55 @@ def _draw(rng: np.random.Generator, kind: str, name: str) -> dict[str, Any]:
     else:
         danger = [_patch(rng, w, h) for _ in range(int(rng.integers(1, 4)))]
     return {"name": name, "arena": {"size": [w, h]},
-            "start": {"x": start[0], "y": start[1], "yaw": _r(bearing + rng.uniform(-20, 20), 0)},
+            "start": {"x": start[0], "y": start[1],
+                      "yaw": rounded(bearing + rng.uniform(-20, 20), 0)},
             "goal": {"x": goal[0], "y": goal[1], "radius": 0.2},
             "obstacles": obstacles, "danger": danger}
 
 
 def _point(rng: np.random.Generator, w: float, h: float) -> list[float]:
-    return [_r(rng.uniform(-w / 2 + 0.3, w / 2 - 0.3)), _r(rng.uniform(-h / 2 + 0.3, h / 2 - 0.3))]
+    return [rounded(rng.uniform(-w / 2 + 0.3, w / 2 - 0.3)),
+            rounded(rng.uniform(-h / 2 + 0.3, h / 2 - 0.3))]
 
 
-def _obstacle(rng: np.random.Generator, w: float, h: float) -> dict[str, Any]:
+def random_obstacle(rng: np.random.Generator, w: float, h: float) -> dict[str, Any]:
     if rng.random() < 0.6:
         return {"shape": "box", "center": _point(rng, w, h),
-                "size": [_r(rng.uniform(0.1, 0.7)), _r(rng.uniform(0.1, 0.7)),
-                         _r(rng.uniform(0.2, 0.5))], "yaw": _r(rng.uniform(0, 180), 0)}
+                "size": [rounded(rng.uniform(0.1, 0.7)), rounded(rng.uniform(0.1, 0.7)),
+                         rounded(rng.uniform(0.2, 0.5))], "yaw": rounded(rng.uniform(0, 180), 0)}
     return {"shape": "cylinder", "center": _point(rng, w, h),
-            "radius": _r(rng.uniform(0.06, 0.25)), "height": _r(rng.uniform(0.2, 0.5))}
+            "radius": rounded(rng.uniform(0.06, 0.25)), "height": rounded(rng.uniform(0.2, 0.5))}
 
 
 def _patch(rng: np.random.Generator, w: float, h: float,
            at: tuple[float, float] | None = None) -> dict[str, Any]:
     """A danger patch; one placed ``at`` the start-goal line is small enough (at most 0.7 m)
     that free ground around it is in view as the robot comes near."""
-    center = [_r(at[0]), _r(at[1])] if at else _point(rng, w, h)
+    center = [rounded(at[0]), rounded(at[1])] if at else _point(rng, w, h)
     largest = 0.7 if at else 1.0
     if rng.random() < 0.6:
         return {"shape": "box", "center": center,
-                "size": [_r(rng.uniform(0.3, largest)), _r(rng.uniform(0.3, largest))],
-                "yaw": _r(rng.uniform(0, 180), 0)}
-    return {"shape": "disc", "center": center, "radius": _r(rng.uniform(0.15, largest / 2))}
+                "size": [rounded(rng.uniform(0.3, largest)), rounded(rng.uniform(0.3, largest))],
+                "yaw": rounded(rng.uniform(0, 180), 0)}
+    return {"shape": "disc", "center": center, "radius": rounded(rng.uniform(0.15, largest / 2))}
 
 
 def _barrier(rng: np.random.Generator, w: float, h: float, start: tuple[float, float],
              goal: tuple[float, float]) -> tuple[list[dict[str, Any]], dict[str, Any]]:
     """A wall across the arena with one gap near the start-goal line, and the danger patch
     that paves the gap (reaching at most 0.2 m beyond the wall's faces)."""
-    x = _r(rng.uniform(-w / 5, w / 5))
-    thick = _r(rng.uniform(0.15, 0.4))
-    gap = _r(rng.uniform(0.5, 0.65))  # narrower than the view, so its walls are seen beside it
+    x = rounded(rng.uniform(-w / 5, w / 5))
+    thick = rounded(rng.uniform(0.15, 0.4))
+    gap = rounded(rng.uniform(0.5, 0.65))  # narrower than the view, so its walls are seen beside it
     t = (x - start[0]) / (goal[0] - start[0])
     on_line = start[1] + t * (goal[1] - start[1])
     limit = h / 2 - 0.3 - gap / 2
-    y = _r(min(limit, max(-limit, on_line + rng.uniform(-0.15, 0.15))))
+    y = rounded(min(limit, max(-limit, on_line + rng.uniform(-0.15, 0.15))))
     low, high = (-h / 2, y - gap / 2), (y + gap / 2, h / 2)
-    walls = [{"shape": "box", "center": [x, _r((a + b) / 2, 3)], "size": [thick, _r(b - a, 3), 0.4],
-              "yaw": 0} for a, b in (low, high)]
+    walls = [{"shape": "box", "center": [x, rounded((a + b) / 2, 3)],
+              "size": [thick, rounded(b - a, 3), 0.4], "yaw": 0} for a, b in (low, high)]
     patch = {"shape": "box", "center": [x, y],
-             "size": [_r(thick + rng.uniform(0.0, 0.4)), _r(gap + 0.02)], "yaw": 0}
+             "size": [rounded(thick + rng.uniform(0.0, 0.4)), rounded(gap + 0.02)], "yaw": 0}
     return walls, patch
 
 
