@@ -33,6 +33,10 @@ DANGER_COST = 4.0
 """Extra cost per metre on danger: a danger metre costs five free metres, the ratio of the
 paper's Table 5 rewards for free ground (-0.2) and plain danger (-1.0)."""
 
+GOAL_SLACK = 0.001
+"""The path ends this far inside the goal disc, not on its rim: a follower that lands on a
+cell exactly on the rim, give or take a rounding error, has not reached the goal."""
+
 Point = tuple[float, float]
 _OCTILE_SLACK = math.sqrt(4 - 2 * math.sqrt(2))  # max octile / Euclidean distance ratio
 
@@ -96,7 +100,7 @@ def _search(grid: GridMap, scenario: Scenario, danger_cost: float) -> list[tuple
     gy, gx = np.mgrid[-1:rows + 1, -1:cols + 1]
     dx = np.abs(grid.origin[0] + gx * grid.resolution - scenario.goal.x)
     dy = np.abs(grid.origin[1] + gy * grid.resolution - scenario.goal.y)
-    goal = (np.hypot(dx, dy) <= scenario.goal.radius) & ~blocked
+    goal = (np.hypot(dx, dy) <= scenario.goal.radius - GOAL_SLACK) & ~blocked
     octile = np.maximum(dx, dy) + (math.sqrt(2) - 1) * np.minimum(dx, dy)
     heuristic = np.maximum(octile - _OCTILE_SLACK * scenario.goal.radius, 0.0)
     row, col = grid.index(scenario.start.x, scenario.start.y)

@@ -101,3 +101,12 @@ def test_a_crowded_six_by_four_arena_plans_around_every_obstacle():
         t = np.linspace(0.0, 1.0, 50)[:, None]
         xs, ys = (a + t * (b - a)).T
         assert scenario.obstacle_distance(xs, ys).min() >= NAO.radius - 1e-9
+
+
+def test_the_path_ends_inside_the_goal_disc_not_on_its_rim():
+    # cells are centred on odd centimetres here, so the cell (0.81, 0.01) lies exactly on
+    # the rim of the goal disc at (1.01, 0.01) of radius 0.2, the first cell a path meets
+    path = oracle_path(arena(start=(-1.01, 0.01), goal=(1.01, 0.01), radius=0.2))
+    end = path.points[-1]
+    assert math.hypot(end[0] - 1.01, end[1] - 0.01) <= 0.2 - 0.001
+    assert path.length_m == pytest.approx(1.82 + 0.02, abs=0.001)  # the rim is 1.82 m away
