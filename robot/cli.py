@@ -19,6 +19,7 @@ from .core.nao import RESOLUTIONS
 from .core.scenario import ScenarioError
 from .planners import PLANNERS
 from .rulebases import NAMES as RULEBASE_NAMES
+from .sim.families import FAMILIES
 from .sim.options import NOISE_BOUNDS
 
 __all__ = ["main", "run"]
@@ -94,6 +95,9 @@ def _episode_options(p: argparse.ArgumentParser) -> None:
                    metavar="NAME=PATH", help="run with an edited rule file, e.g. "
                                              "reward=my_reward.rules (repeatable)")
     p.add_argument("--max-steps", type=_integer(1), help="step limit (default: the scenario's)")
+    p.add_argument("--stuck-steps", type=_integer(1),
+                   help="stop when the goal got no nearer by 5 cm for this many steps "
+                        "(default: the scenario's)")
     noise = p.add_argument_group("noise (default: the scenario's)")
     noise.add_argument("--image-sigma", type=_noise("image_sigma"),
                        help="pixel noise, 8-bit levels")
@@ -136,6 +140,8 @@ def _parser() -> argparse.ArgumentParser:
                        help="which episodes get a path.png")
     _episode_options(bench)
     gen = commands.add_parser("generate", help="write solvable random scenarios")
+    gen.add_argument("--family", choices=list(FAMILIES),
+                     help="variants of one known failure class (default: rooms of every kind)")
     gen.add_argument("--seed", type=_integer(0), required=True)
     gen.add_argument("--count", type=_integer(1, MAX_GENERATE), required=True,
                      help=f"how many, at most {MAX_GENERATE} (each is written as it is drawn)")
