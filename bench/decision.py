@@ -24,7 +24,8 @@ from robot.core.nao import CameraSpec
 from robot.core.scenario import load_scenario
 from robot.episodes import run_named
 from robot.planners import Observation, Planner, make_planner
-from robot.planners.fuzzy_mdp import FuzzyMDP, normalise
+from robot.planners.heading_step import heading_cells, normalise
+from robot.planners.mdp import MDPPlanner
 from robot.sim.walk import relative
 from robot.sim.world import World
 from robot.vision import VisionPipeline, load_vision_config, rgb_to_yuyv
@@ -75,15 +76,17 @@ def median_ms(fn: Callable[[int], object], count: int, rounds: int) -> float:
     return best * 1e3
 
 
-def profile(planner: FuzzyMDP, vision: VisionPipeline, yuyv: list[np.ndarray],
+def profile(planner: MDPPlanner, vision: VisionPipeline, yuyv: list[np.ndarray],
             obs: list[Observation], rounds: int) -> dict[str, float]:
     """Median ms of each fuzzy-mdp stage over the frames."""
+    assert planner.heading is not None
+    heading, mask = planner.heading, heading_cells(planner.heading)
     grids = [vision.process(f) for f in yuyv]
     views = [Observation(g, o.x, o.y, o.yaw, o.goal_x, o.goal_y) for g, o in zip(grids, obs,
                                                                                  strict=True)]
     rewards = [planner.reward_map(v) for v in views]
     values = [planner.value_iteration.run(r) for r in rewards]
-    normal = [normalise(v, planner.mask) for v in values]
+    normal = [normalise(v, mask) for v in values]
     n = len(yuyv)
     return {
         "vision": median_ms(lambda k: vision.process(yuyv[k]), n, rounds),
@@ -91,8 +94,8 @@ def profile(planner: FuzzyMDP, vision: VisionPipeline, yuyv: list[np.ndarray],
                                                 rounds),
         "value iteration (20 sweeps)": median_ms(
             lambda k: planner.value_iteration.run(rewards[k]), n, rounds),
-        "normalise (eq. 37)": median_ms(lambda k: normalise(values[k], planner.mask), n, rounds),
-        "heading (13 rules)": median_ms(lambda k: planner.heading.evaluate(value=normal[k]), n,
+        "normalise (eq. 37)": median_ms(lambda k: normalise(values[k], mask), n, rounds),
+        "heading (13 rules)": median_ms(lambda k: heading.evaluate(value=normal[k]), n,
                                         rounds),
     }
 
@@ -114,7 +117,7 @@ def main() -> int:
             table[name][resolution] = median_ms(_decider(vision, planner, yuyv, obs),
                                                 len(yuyv), rounds)
         fuzzy = make_planner("fuzzy-mdp")
-        assert isinstance(fuzzy, FuzzyMDP)
+        assert isinstance(fuzzy, MDPPlanner)
         profiles[resolution] = profile(fuzzy, vision, yuyv, obs, rounds)
     cpu = platform.processor() or platform.machine()
     print(f"Machine: {cpu}, {os.cpu_count()} cores, Python {platform.python_version()}, "

@@ -21,13 +21,13 @@ import sys
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .commands import CommandError, UsageError, options, reachable
+from .commands import CommandError, UsageError, configurations, options, reachable
 from .core.scenario import Scenario, load_scenario
-from .episodes import run_named
+from .episodes import Configured, run_named
 from .sim.generate import generate_scenarios
 from .sim.runner import METRICS, EpisodeOptions, EpisodeResult
 
@@ -42,6 +42,7 @@ class _Job:
     out: Path
     plots: str
     timeout: float | None
+    configured: Configured = field(default_factory=Configured)  # its preset and knobs, if any
 
 
 class _Expired(BaseException):
@@ -87,7 +88,7 @@ def _time_limit(seconds: float | None) -> Iterator[None]:
 
 
 def _episode(job: _Job) -> dict[str, Any]:
-    result = run_named(job.scenario, job.planner, job.options)
+    result = run_named(job.scenario, job.planner, job.options, configured=job.configured)
     if job.plots == "all" or (job.plots == "failures" and not _success(result)):
         from .sim.report import write_path_png
 
@@ -118,11 +119,13 @@ def _scenarios(args: argparse.Namespace) -> list[Scenario]:
 
 
 def bench(args: argparse.Namespace) -> int:
-    episode = options(args, args.planner)
+    configured = configurations(args, args.planner)
+    episode = options(args, configured)
     scenarios = _scenarios(args)
     out = Path(args.out)
     with _locked(out):
-        return _bench(args, [_Job(s, p, episode, out, args.plots, args.episode_timeout)
+        return _bench(args, [_Job(s, p, episode, out, args.plots, args.episode_timeout,
+                                  configured[p])
                              for s in scenarios for p in args.planner])
 
 

@@ -1,4 +1,4 @@
-"""The ``robot-nav`` console script (also ``python -m robot``): run, bench, generate.
+"""The ``robot-nav`` console script (also ``python -m robot``): run, bench, generate, planners.
 
 Exit codes: 0 success, 1 a bad scenario, rule file or input (or an internal error, reported in
 one line), 2 a usage error. Progress goes to stderr, results to stdout; no command prints a
@@ -17,7 +17,9 @@ import fuzzyrules
 from .core.maps import UnreachableError
 from .core.nao import RESOLUTIONS
 from .core.scenario import ScenarioError
+from .core.yaml_keys import SettingsError
 from .planners import PLANNERS
+from .planners.config import preset_names
 from .rulebases import NAMES as RULEBASE_NAMES
 from .sim.options import NOISE_BOUNDS
 
@@ -93,6 +95,11 @@ def _episode_options(p: argparse.ArgumentParser) -> None:
                    metavar="NAME=PATH", help="run with an edited rule file, e.g. "
                                              "reward=my_reward.rules (repeatable)")
     p.add_argument("--max-steps", type=_integer(1), help="step limit (default: the scenario's)")
+    p.add_argument("--preset", choices=preset_names(),
+                   help="the MDP planners' configuration (default: the one each name stands "
+                        "for; `robot-nav planners` lists them)")
+    p.add_argument("--planner-config", metavar="FILE.yaml",
+                   help="MDP planner knobs over the preset (`robot-nav planners` lists them)")
     noise = p.add_argument_group("noise (default: the scenario's)")
     noise.add_argument("--image-sigma", type=_noise("image_sigma"),
                        help="pixel noise, 8-bit levels")
@@ -134,6 +141,7 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("--plots", choices=("failures", "all", "none"), default="failures",
                        help="which episodes get a path.png")
     _episode_options(bench)
+    commands.add_parser("planners", help="the planners, the presets and every knob")
     gen = commands.add_parser("generate", help="write solvable random scenarios")
     gen.add_argument("--seed", type=_integer(0), required=True)
     gen.add_argument("--count", type=_integer(1, MAX_GENERATE), required=True,
@@ -157,8 +165,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"robot-nav: cannot start: {exc}", file=sys.stderr)
         return EXIT_FAILED
     try:
-        handler = {"run": commands.run, "bench": batch.bench,
-                   "generate": commands.generate}[args.command]
+        handler = {"run": commands.run, "bench": batch.bench, "generate": commands.generate,
+                   "planners": commands.planners}[args.command]
         return handler(args)
     except fuzzyrules.RuleBaseError as exc:
         print(exc.render(), file=sys.stderr)
@@ -167,7 +175,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"robot-nav {args.command}: a rule file failed during the episode: {exc}",
               file=sys.stderr)
         return EXIT_FAILED
-    except (ScenarioError, UnreachableError) as exc:
+    except (ScenarioError, UnreachableError, SettingsError) as exc:
         print(f"robot-nav {args.command}: {exc}", file=sys.stderr)
         return EXIT_FAILED
     except commands.UsageError as exc:

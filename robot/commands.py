@@ -1,5 +1,5 @@
-"""What ``robot-nav run`` and ``generate`` do, and what ``bench`` (`robot.batch`) shares with
-them; `robot.cli` parses and reports."""
+"""What ``robot-nav run``, ``generate`` and ``planners`` do, and what ``bench``
+(`robot.batch`) shares with them; `robot.cli` parses and reports."""
 
 from __future__ import annotations
 
@@ -11,12 +11,14 @@ from typing import Any
 
 from .core.maps import oracle_path
 from .core.scenario import Scenario, load_scenario
-from .episodes import run_named
-from .planners import RULEBASES, load_rulebases
+from .episodes import Configured, run_named
+from .planners import FAMILY, PLANNERS, load_rulebases, rulebases_used
+from .planners.config import knobs, load_config, preset, preset_names
 from .sim.generate import generate_scenario, scenario_name, write_scenarios
 from .sim.runner import EpisodeOptions
 
-__all__ = ["CommandError", "UsageError", "generate", "run"]
+__all__ = ["CommandError", "UsageError", "configurations", "generate", "options", "planners",
+           "run"]
 
 
 class UsageError(Exception):
@@ -27,20 +29,39 @@ class CommandError(Exception):
     """A command that must not go ahead as things stand, e.g. it would overwrite files (exit 1)."""
 
 
-def options(args: argparse.Namespace, planners: list[str], *,
-             keep_stages: bool = False) -> EpisodeOptions:
+def configurations(args: argparse.Namespace, planners: list[str]) -> dict[str, Configured]:
+    """Each planner's configuration: an MDP-family planner's preset (--preset, else the one
+    its name stands for) with --planner-config's knobs over it; the others have none."""
+    if (args.preset or args.planner_config) and not any(p in FAMILY for p in planners):
+        raise UsageError(f"--preset and --planner-config set the MDP planners "
+                         f"({', '.join(FAMILY)}); none of them is chosen")
+    chosen = {}
+    for p in planners:
+        if p not in FAMILY:
+            chosen[p] = Configured()
+            continue
+        name = args.preset or FAMILY[p]
+        config = preset(name)
+        if args.planner_config:
+            config = load_config(args.planner_config, config)
+        chosen[p] = Configured(name, args.planner_config, config)
+    return chosen
+
+
+def options(args: argparse.Namespace, planners: dict[str, Configured], *,
+            keep_stages: bool = False) -> EpisodeOptions:
     """The episode options; every rule file the planners read is loaded and checked against
     the planner's interface here, so a bad one stops the command before any episode."""
     rulebases = dict(args.rulebase)
-    used = [name for p in planners for name in RULEBASES.get(p, {})]
+    used = [name for p, c in planners.items() for name in rulebases_used(p, c.config)]
     for name, path in rulebases.items():
         if name not in used:
-            who = f"planner {planners[0]} uses" if len(planners) == 1 else \
+            who = f"planner {next(iter(planners))} uses" if len(planners) == 1 else \
                 f"planners {', '.join(planners)} use"
             what = f"only {', '.join(dict.fromkeys(used))}" if used else "no rule file"
             raise UsageError(f"--rulebase {name}={path}: the {who} {what}")
-    for planner in planners:
-        load_rulebases(planner, rulebases)
+    for planner, chosen in planners.items():
+        load_rulebases(planner, rulebases, chosen.config)
     return EpisodeOptions(resolution=args.resolution, seed=args.seed, max_steps=args.max_steps,
                           image_sigma=args.image_sigma, salt_pepper=args.salt_pepper,
                           brightness=args.brightness, slip=args.slip,
@@ -70,7 +91,8 @@ def run(args: argparse.Namespace) -> int:
     from .sim.report import write_metrics, write_path_png, write_video
 
     scenario = reachable(load_scenario(args.scenario))
-    episode = options(args, [args.planner], keep_stages=args.video)
+    configured = configurations(args, [args.planner])
+    episode = options(args, configured, keep_stages=args.video)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
 
@@ -82,7 +104,7 @@ def run(args: argparse.Namespace) -> int:
                   f"{total}, {distance:.2f} m to the goal", end="" if tty else "\n",
                   file=sys.stderr, flush=True)
 
-    result = run_named(scenario, args.planner, episode, progress)
+    result = run_named(scenario, args.planner, episode, progress, configured[args.planner])
     if tty:
         print(file=sys.stderr)
     written = [write_metrics(result, out), write_path_png(result, out)]
@@ -113,4 +135,21 @@ def generate(args: argparse.Namespace) -> int:
 
     written = write_scenarios(drawn(), out)
     print(f"wrote {len(written)} scenarios to {args.out}")
+    return 0
+
+
+def planners(args: argparse.Namespace) -> int:
+    """The planners, the MDP family's presets and every knob with its default and meaning."""
+    print("planners:")
+    for name in PLANNERS:
+        note = f"  (MDP family, preset {FAMILY[name]})" if name in FAMILY else ""
+        print(f"  {name}{note}")
+    print("presets (--preset NAME, for the MDP family):")
+    for name in preset_names():
+        print(f"  {name}")
+    print("knobs (--planner-config FILE.yaml: `knob: value` lines; default = preset default):")
+    for name, default, doc in knobs():
+        shown = "null" if default is None else str(default).lower() \
+            if isinstance(default, bool) else default
+        print(f"  {name} = {shown}: {doc}")
     return 0

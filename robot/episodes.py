@@ -8,19 +8,41 @@ names, so a configured planner or another vision needs no edit here, just anothe
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 from .core.scenario import Scenario
 from .planners import make_planner
+from .planners.config import MDPConfig
 from .sim.runner import EpisodeOptions, EpisodeResult, run_episode
 from .vision import VisionPipeline, load_vision_config
 
-__all__ = ["run_named"]
+__all__ = ["Configured", "run_named"]
+
+
+@dataclass(frozen=True)
+class Configured:
+    """An MDP-family planner's configuration and where it came from (all None for the other
+    planners): what metrics.json records beside the planner's name."""
+
+    preset: str | None = None
+    file: str | None = None
+    config: MDPConfig | None = None
+
+    def metrics(self) -> dict[str, object]:
+        return {"preset": self.preset, "planner_config_file": self.file,
+                "planner_config": self.config.as_dict() if self.config else None}
 
 
 def run_named(scenario: Scenario, planner: str, options: EpisodeOptions | None = None,
-              progress: Callable[[int, int, float], None] | None = None) -> EpisodeResult:
-    """Walk ``scenario`` with the named planner (`robot.planners.PLANNERS`)."""
+              progress: Callable[[int, int, float], None] | None = None,
+              configured: Configured | None = None) -> EpisodeResult:
+    """Walk ``scenario`` with the named planner (`robot.planners.PLANNERS`), configured as
+    ``configured`` says (its preset when not given)."""
     options = options or EpisodeOptions()
-    built = make_planner(planner, rulebases=options.rulebases, scenario=scenario)
-    return run_episode(scenario, built, vision=VisionPipeline(load_vision_config()),
-                       options=options, progress=progress)
+    configured = configured or Configured()
+    built = make_planner(planner, rulebases=options.rulebases, scenario=scenario,
+                         config=configured.config)
+    result = run_episode(scenario, built, vision=VisionPipeline(load_vision_config()),
+                         options=options, progress=progress)
+    result.metrics.update(configured.metrics())
+    return result

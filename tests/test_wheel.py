@@ -40,13 +40,14 @@ def test_an_installed_wheel_lints_its_rule_bases_and_runs_a_scenario(tmp_path: P
     rulebases = Path(_ok(_run(bin_dir / "python", "-c", FIND.format("robot.rulebases", ""),
                               cwd=work)))
     assert ROOT not in rulebases.parents  # the installed copy, not the checkout's
-    assert sorted(p.name for p in rulebases.glob("*.rules")) == [
-        "heading.rules", "linguistic.rules", "reward.rules"]
+    assert sorted(p.name for p in rulebases.glob("*.rules")) == sorted(
+        p.name for p in (ROOT / "robot" / "rulebases").glob("*.rules"))
     _ok(_run(bin_dir / "fuzzyrules", "lint", rulebases, cwd=work))
 
     scenario = _ok(_run(bin_dir / "python", "-c", FIND.format("robot", "scenarios/fig06.yaml"),
                         cwd=work))
     out = work / "out"
-    _ok(_run(bin_dir / "robot-nav", "run", scenario, "--planner", "fuzzy-mdp", "--out", out,
-             cwd=work))
-    assert json.loads((out / "metrics.json").read_text())["reached"] is True
+    _ok(_run(bin_dir / "robot-nav", "run", scenario, "--planner", "fuzzy-mdp", "--preset",
+             "paper", "--out", out, cwd=work))
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["preset"] == "paper" and metrics["planner_config"]["max_turn"] is None

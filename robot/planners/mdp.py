@@ -1,84 +1,139 @@
-"""The plain MDP planner (paper sec. 3.3) and its linear danger extension (eq. 40, sec. 4.1).
+"""The MDP planner family (paper secs. 3.3-4): `mdp`, `mdp-linear` and `fuzzy-mdp` are this one
+planner with different `MDPConfig`s.
 
-Rewards are linear in the cell fractions: R = w_t P_target + w_f P_free + w_d P_danger +
-w_o P_obstacle (eqs. 35-36; the plain MDP knows no danger, w_d = 0). The robot steps towards
-the best of the near cells, with the authors' side-steps, and a rectifier that never reverses
-its lateral direction on two consecutive steps.
+Every cell's reward comes from a rule file: Table 5 (`reward.rules`, eq. 41) or a linear rule
+(eqs. 35 and 40, `reward-linear*.rules`, `reward-mdp.rules`). The sub-target of Fig. 9 gets
+its bonus when the target is out of view, value iteration spreads the reward over the view
+(Algorithm 1), and the step is either the fuzzy heading (eqs. 37-39, `heading_step`) or the
+authors' plain MDP step (`near_cells`).
 """
 
 from __future__ import annotations
 
-import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
-from ..core.motion import STEP, Move
-from .base import Observation, goal_bearing, subtarget_cell, target_visible
+import fuzzyrules
+
+from ..core.grid import SHAPE, ViewGrid
+from ..core.motion import Move
+from ..rulebases import Interface
+from .base import Observation, border_cells, goal_bearing, subtarget_cell, target_visible
+from .config import MDPConfig
+from .heading_step import HeadingStep
 from .mdp_core import ValueIteration
+from .near_cells import NearCells
 
-__all__ = ["LinearReward", "MDPPlanner"]
+__all__ = ["MDPPlanner", "Progress"]
 
 
-@dataclass(frozen=True)
-class LinearReward:
-    """Weights of eq. 40; the defaults are the authors' MDP code (NOTES sec. 4)."""
+@dataclass
+class Progress:
+    """How long the robot has got no nearer the goal, for patience: one episode's state."""
 
-    target: float = 1.0
-    free: float = -0.1
-    danger: float = 0.0
-    obstacle: float = -5.0
+    best: float = float("inf")
+    stalled: int = 0
+    relaxed_at: float | None = None
 
-    def __call__(self, probabilities: np.ndarray, with_target: bool) -> np.ndarray:
-        obstacle, danger, free, target = probabilities
-        r = self.free * free + self.danger * danger + self.obstacle * obstacle
-        return r + self.target * target if with_target else r
+    def track(self, distance: float, patience: int, relief: float) -> None:
+        if self.relaxed_at is not None and distance < self.relaxed_at - relief:
+            self.relaxed_at, self.best, self.stalled = None, distance, 0
+        if distance < self.best - 0.05:
+            self.best, self.stalled = distance, 0
+        else:
+            self.stalled += 1
+        if patience and self.relaxed_at is None and self.stalled >= patience:
+            self.relaxed_at = distance
 
 
 @dataclass
 class MDPPlanner:
-    """``mdp`` (danger-blind) and ``mdp-linear`` (eq. 40 with a danger weight)."""
+    """Reward file, sub-target, value iteration, then the configured step."""
 
-    weights: LinearReward = field(default_factory=LinearReward)
-    value_iteration: ValueIteration = field(default_factory=ValueIteration)
-    step: float = STEP
-    target_threshold: float = 0.3  # the authors' MDP: some cell over 30% target
-    subtarget_bonus: float = 1.0
-    rectifier: bool = True
-    lateral_penalty: float | None = None  # -3 in the authors' code, whose loop never applied it
-    name: str = "mdp"
-    _last_side: int = 0
+    # what `rewards` passes each rule file and what `decide` reads back, in argument order
+    RULEBASES: ClassVar[Mapping[str, Interface]] = {
+        "reward": Interface({"obstacle": (), "danger": (), "free": (), "target": ()},
+                            ("reward",)),
+        "heading": Interface({"value": SHAPE}, ("phi",)),
+    }
+
+    config: MDPConfig
+    reward: fuzzyrules.Engine
+    heading: fuzzyrules.Engine | None = None
+    name: str = "fuzzy-mdp"
+    value_iteration: ValueIteration = field(init=False)
+    _target_reward: float = field(init=False, repr=False)
+    _progress: Progress = field(init=False, repr=False)
+    _step: HeadingStep | NearCells = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        c = self.config
+        if c.action == "heading" and self.heading is None:
+            raise ValueError("action heading needs the heading rule file")
+        self.value_iteration = ValueIteration(gamma=c.gamma, sweeps=c.sweeps, cap=c.cap)
+        self._target_reward = float(self.rewards(ViewGrid.uniform("target"))[0, 0])
+        self.reset()
 
     def reset(self) -> None:
-        self._last_side = 0
+        self._progress = Progress()
+        if self.config.action == "heading":
+            assert self.heading is not None
+            self._step = HeadingStep.of(self.config, self.heading)
+        else:
+            self._step = NearCells(rectifier=self.config.rectifier)
+
+    @property
+    def relaxed(self) -> bool:
+        """Whether danger currently counts as free ground (patience ran out)."""
+        return self._progress.relaxed_at is not None
+
+    def rewards(self, grid: ViewGrid, *, target: bool = True) -> np.ndarray:
+        """The reward file's value of every cell, (5, 5); ``target=False`` hides the target."""
+        out = self.reward.evaluate(obstacle=grid.obstacle, danger=grid.danger, free=grid.free,
+                                   target=grid.target if target else np.zeros(SHAPE))["reward"]
+        return np.asarray(out, dtype=float)
 
     def reward_map(self, observation: Observation) -> np.ndarray:
-        grid = observation.grid
-        visible = target_visible(grid, self.target_threshold)
-        rewards = self.weights(grid.probabilities, visible)
+        """The cell rewards, with the sub-target's bonus when the target is out of view."""
+        c, grid = self.config, observation.grid
+        if self.relaxed:
+            p = grid.probabilities
+            grid = ViewGrid.from_planes(obstacle=p[0], free=p[1] + p[2], target=p[3])
+        visible = target_visible(observation.grid, c.target_threshold)
+        rewards = self.rewards(grid, target=visible or not c.hide_unseen_target)
         if not visible:
-            rewards[subtarget_cell(goal_bearing(observation))] += self.subtarget_bonus
-        if self.lateral_penalty is not None:
-            partial = (grid.obstacle > 0) & (grid.obstacle < 0.6)
-            below = np.zeros_like(partial)
-            below[1:] = partial[:-1]
-            rewards = np.where(below, np.minimum(rewards, self.lateral_penalty), rewards)
+            cell = self._subtarget(rewards, subtarget_cell(goal_bearing(observation)))
+            if c.virtual_target and -5.0 < rewards[cell] <= -1.0:
+                # a sub-target on danger is a virtual target: what Table 5 gives a target cell
+                rewards[cell] = max(rewards[cell] + c.subtarget_bonus, self._target_reward)
+            else:
+                rewards[cell] += c.subtarget_bonus
         return rewards
 
+    def _subtarget(self, rewards: np.ndarray, cell: tuple[int, int]) -> tuple[int, int]:
+        """The border cell towards the goal, or its nearest neighbour along the border with
+        free ground, else with danger; never an obstacle when anything else is near."""
+        search = self.config.subtarget_search
+        if not search:
+            return cell
+        border = border_cells()
+        k = border.index(cell)
+        near = [c for c in sorted(border, key=lambda c: abs(border.index(c) - k))
+                if abs(border.index(c) - k) <= search]
+        for floor in (-1.0, -5.0):
+            for candidate in near:
+                if rewards[candidate] > floor:
+                    return candidate
+        return cell
+
     def decide(self, observation: Observation) -> Move:
-        values = self.value_iteration.run(self.reward_map(observation))
-        near = values[4]
-        best = int(np.argmax(near[1:4])) + 1  # the three cells in front (authors' choice)
-        side = {1: 1, 2: 0, 3: -1}[best]  # +1 left, -1 right
-        if self.rectifier and side and side == -self._last_side:
-            self._last_side = 0
-            return Move(self.step, 0.0, 0.0)
-        if side:
-            self._last_side = side
-        if side == 0:
-            return Move(self.step, 0.0, 0.0)
-        outer = near[0] if side > 0 else near[4]
-        wide = outer > near[best]
-        lateral = self.step if wide else self.step / 2
-        turn = math.pi / 8 if wide else math.pi / 16
-        return Move(self.step / 2, side * lateral, side * turn)
+        o, c = observation, self.config
+        self._progress.track(float(np.hypot(o.goal_x - o.x, o.goal_y - o.y)), c.patience,
+                             c.relief)
+        values = self.value_iteration.run(self.reward_map(o))
+        if isinstance(self._step, HeadingStep):
+            return self._step.move(values, o)
+        return self._step.move(values)

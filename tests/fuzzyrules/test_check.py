@@ -69,9 +69,10 @@ def test_the_shipped_rule_bases_pass_with_one_line_per_check(
         monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(ROOT)
     code, out, err = cli("robot/rulebases")
-    assert (code, err) == (0, "All 15 checks hold in 3 files.\n")
+    assert (code, err) == (0, "All 23 checks hold in 7 files.\n")
     lines = out.splitlines()
-    assert all(re.match(r"robot/rulebases/\w+\.rules:\d+:\d+: (ok|suppressed): ", x) for x in lines)
+    assert all(re.match(r"robot/rulebases/[\w-]+\.rules:\d+:\d+: (ok|suppressed): ", x)
+               for x in lines)
     assert "robot/rulebases/reward.rules:73:1: ok: coverage = 0.00193045 >= 0.0015" in lines
     assert ("robot/rulebases/reward.rules:26:8: ok: coverage of 'reward' is 0.00193 >= the file's "
             "own threshold 0.0015") in lines

@@ -23,7 +23,9 @@ from tests.fuzzyrules.test_formats_fll import EXAMPLES, our_outputs
 
 FOREIGN = (".fll", ".fcl", ".fis")
 # what a format cannot say about a shipped rule base: heading's x^21 has no MATLAB function
-REFUSED = {("heading.rules", ".fis")}
+# MATLAB has no `x is any`, the always-firing antecedent of the linear rewards
+REFUSED = {("heading.rules", ".fis"), *((f"reward-{name}.rules", ".fis")
+                                       for name in ("linear", "linear-close", "linear-far", "mdp"))}
 
 
 def assert_same(a: fuzzyrules.RuleBase, b: fuzzyrules.RuleBase, points: np.ndarray,

@@ -11,8 +11,8 @@ import pytest
 from robot.core.grid import ViewGrid
 from robot.planners import PLANNERS, Observation, make_planner
 from robot.planners.base import Move, border_cells, subtarget_cell
-from robot.planners.fuzzy_mdp import FuzzyMDP, normalise
-from robot.planners.mdp import LinearReward, MDPPlanner
+from robot.planners.heading_step import heading_cells, normalise
+from robot.planners.mdp import MDPPlanner
 from robot.planners.mdp_core import TRANSITIONS, ValueIteration, policy_evaluation
 from robot.rulebases import RULEBASE_DIR
 
@@ -94,7 +94,7 @@ def test_a_linear_reward_with_close_weights_crosses_danger_where_fuzzy_mdp_does_
     view = grid(danger=danger, obstacle=sliver)
     assert look("mdp-linear", view) == Move(0.1, 0.0, 0.0)  # straight on, into the danger
     assert abs(look("fuzzy-mdp", view).heading) > math.radians(15)
-    apart = MDPPlanner(LinearReward(free=-0.1, danger=-2.0), name="mdp-linear")
+    apart = make_planner("mdp-linear", rulebases={"reward": RULEBASE_DIR / "reward-linear.rules"})
     assert abs(look(apart, view).heading) > math.radians(15)  # weights far apart: avoided
 
 
@@ -133,8 +133,9 @@ def test_normalisation_is_eq_37_over_the_heading_neighbourhood() -> None:
 
 def test_the_heading_neighbourhood_comes_from_the_rule_file() -> None:
     planner = make_planner("fuzzy-mdp")
-    assert isinstance(planner, FuzzyMDP)
-    assert planner.mask.sum() == 13 and planner.mask[4].all() and planner.mask[2, 1:4].all()
+    assert isinstance(planner, MDPPlanner) and planner.heading is not None
+    mask = heading_cells(planner.heading)
+    assert mask.sum() == 13 and mask[4].all() and mask[2, 1:4].all()
 
 
 def test_editing_a_rule_file_changes_the_behaviour(tmp_path: Path) -> None:
@@ -162,7 +163,7 @@ def test_mdp_rectifier_never_reverses_the_side_step_on_consecutive_steps() -> No
     left, right = np.zeros((5, 5)), np.zeros((5, 5))
     left[2:, 2:] = 1.0  # obstacles centre and right: step left
     right[2:, :3] = 1.0  # then obstacles centre and left: would step right
-    planner = MDPPlanner()
+    planner = make_planner("mdp")
     first = look(planner, grid(obstacle=left))
     second = look(planner, grid(obstacle=right))
     assert first.left > 0 and second == Move(0.1, 0.0, 0.0)

@@ -112,7 +112,8 @@ def test_the_command_line_refuses_a_renamed_phi_before_any_episode(tmp_path: Pat
 
 
 @pytest.mark.parametrize(("planners", "rulebase", "message"), [
-    (["mdp"], "reward=x.rules", "--rulebase reward=x.rules: the planner mdp uses no rule file"),
+    (["bug2"], "reward=x.rules", "--rulebase reward=x.rules: the planner bug2 uses no rule file"),
+    (["mdp"], "heading=x.rules", "--rulebase heading=x.rules: the planner mdp uses only reward"),
     (["fuzzy-mdp"], "linguistic=x.rules",
      "--rulebase linguistic=x.rules: the planner fuzzy-mdp uses only reward, heading"),
     (["bug2", "linguistic"], "heading=x.rules",

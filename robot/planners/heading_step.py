@@ -1,0 +1,155 @@
+"""The fuzzy MDP's step (paper sec. 3.4, eqs. 37-39): value -> heading -> a safe move.
+
+The value of the cells around the robot is normalised (eq. 37) and `heading.rules` turns it
+into a heading (eqs. 38-39). What follows is geometry and safety, each a knob of `MDPConfig`:
+split modes, the lateral guard, obstacle memory, the step limit, the turn limit.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+import fuzzyrules
+
+from ..core.grid import SHAPE, ViewGrid
+from ..core.motion import STEP, Move
+from .base import LateralGuard, Observation, goal_bearing
+from .config import MDPConfig
+from .memory import ObstacleMemory
+
+__all__ = ["BLOCKED_TURN", "HeadingStep", "heading_cells", "normalise"]
+
+BLOCKED_TURN = 0.35
+"""rad per decision turned on the spot when the way is blocked and no turn limit is set."""
+
+
+def heading_cells(heading: fuzzyrules.Engine) -> np.ndarray:
+    """A (5, 5) mask of the cells the heading rules look at (Table 4's neighbourhood)."""
+    mentioned = {p.variable for r in heading.rule_base.rules
+                 for p in fuzzyrules.model.propositions(r.antecedent)}
+    mask = np.zeros(SHAPE, dtype=bool)
+    for v in heading.rule_base.inputs:
+        if v.array == "value" and v.name in mentioned:
+            mask[v.index] = True
+    return mask
+
+
+def normalise(values: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """Eq. 37 over the masked cells: (V - min) / (max - min), 0 outside the mask.
+
+    A flat neighbourhood gives every masked cell 1, so every heading rule fires equally.
+    """
+    inside = values[mask]
+    low, high = float(inside.min()), float(inside.max())
+    out = np.zeros_like(values)
+    out[mask] = (inside - low) / (high - low) if high > low else 1.0
+    return out
+
+
+def _next_cell(phi: float) -> tuple[int, int]:
+    """The near-row cell the robot steps into when it walks along ``phi``."""
+    col = 2 - round(2.5 * np.sin(phi))
+    return 4, int(min(4, max(0, col)))
+
+
+def _constant_angles(heading: fuzzyrules.Engine) -> np.ndarray | None:
+    """Each heading rule's angle when every consequent is a constant (for split modes)."""
+    rules = heading.rule_base.rules
+    if all(len(r.consequents) == 1 and r.consequents[0].value is not None
+           and r.consequents[0].value.is_constant for r in rules):
+        return np.array([r.consequents[0].value.constant  # type: ignore[union-attr]
+                         for r in rules])
+    return None
+
+
+@dataclass
+class HeadingStep:
+    """Eqs. 37-39 and the safety that follows; one per episode (its fields are the episode's
+    state: the guard's and the memory's, and which way a blocked robot is turning)."""
+
+    config: MDPConfig
+    heading: fuzzyrules.Engine
+    mask: np.ndarray
+    angles: np.ndarray | None
+    step: float = STEP
+    guard: LateralGuard | None = field(init=False)
+    memory: ObstacleMemory | None = field(init=False)
+    turning: int = field(default=0, init=False)
+
+    def __post_init__(self) -> None:
+        c = self.config
+        self.guard = LateralGuard(steps=c.guard_steps) if c.guard_steps else None
+        self.memory = ObstacleMemory(frames=c.memory_frames) if c.memory_frames else None
+
+    @classmethod
+    def of(cls, config: MDPConfig, heading: fuzzyrules.Engine) -> HeadingStep:
+        return cls(config, heading, heading_cells(heading), _constant_angles(heading))
+
+    def move(self, values: np.ndarray, o: Observation) -> Move:
+        c = self.config
+        normalised = normalise(values, self.mask)
+        phi = float(self.heading.evaluate(value=normalised)["phi"])
+        if c.split_modes and self._between_modes(normalised, phi):
+            phi = self._stronger_side(normalised, goal_bearing(o), phi)
+        if self.guard is not None:
+            phi = self.guard.limit(o.grid, phi)
+        if self.memory is not None:
+            self.memory.see(o.grid, o.x, o.y, o.yaw)
+        if self._blocked(o.grid, phi) or (self.memory is not None and not self.memory.safe(
+                Move.towards(phi, self.step, careful=True), o.x, o.y, o.yaw)):
+            # never step into an obstacle: turn on the spot, keeping one direction until free
+            if not self.turning:
+                side = phi if phi else goal_bearing(o)
+                self.turning = 1 if side >= 0 else -1
+            return Move(0.0, 0.0, self.turning * (c.max_turn or BLOCKED_TURN))
+        self.turning = 0
+        decision = Move.towards(phi, self.step, careful=c.careful)
+        if c.max_turn is not None:
+            turn = max(-c.max_turn, min(c.max_turn, decision.turn))
+            decision = Move(decision.forward, decision.left, turn)
+        return decision
+
+    def _blocked(self, grid: ViewGrid, phi: float) -> bool:
+        """Whether the body, stepping along ``phi``, would reach an obstacle: the two near rows
+        of the cell it steps into and of its neighbours (the body spans three columns there)."""
+        if self.config.step_limit is None:
+            return False
+        _, col = _next_cell(phi)
+        return bool(grid.obstacle[3:, max(col - 1, 0):col + 2].max() > self.config.step_limit)
+
+    def _between_modes(self, normalised: np.ndarray, phi: float) -> bool:
+        """Whether ``phi`` steps into a poor cell while both sides offer good ones."""
+        left = normalised[:, :2][self.mask[:, :2]]
+        right = normalised[:, 3:][self.mask[:, 3:]]
+        good = min(left.max(initial=0.0), right.max(initial=0.0))
+        return bool(normalised[_next_cell(phi)] < 0.5 <= good)
+
+    def _stronger_side(self, normalised: np.ndarray, bearing: float, phi: float) -> float:
+        """Eq. 39 over the stronger side only, when averaging both sides points at a poor cell.
+
+        Two equally good openings left and right average to "straight ahead", into whatever
+        lies between them; the weighted average of one side keeps the robot clear of it.
+        Ties go to the goal's side (left when the goal is straight ahead).
+        """
+        if self.angles is not None:
+            strengths = self.heading.activations(value=normalised)
+            angles = self.angles
+        else:  # consequents that depend on the inputs: ask the engine
+            fired = self.heading.explain(value=normalised).rules
+            strengths = np.array([float(a.strength) for a in fired])
+            angles = np.array([float(a.consequents["phi"]) for a in fired])
+        sides = {}
+        for sign in (1, -1):
+            on_side = np.sign(angles) == sign
+            sides[sign] = [float(strengths[on_side].sum()),
+                           float((strengths[on_side] * angles[on_side]).sum())]
+        left, right = sides[1], sides[-1]
+        if not (left[0] and right[0]):
+            return phi
+        if left[0] == right[0]:
+            chosen = left if bearing >= 0 else right
+        else:
+            chosen = left if left[0] > right[0] else right
+        return chosen[1] / chosen[0]

@@ -1,0 +1,22 @@
+# Ours: the paper's method (see paper.yaml) with the additions that let a simulated NAO walk
+# rooms it has never seen (docs/planners.md says why each exists). `fuzzy-mdp` runs this.
+reward: reward.rules
+heading: heading.rules
+action: heading
+gamma: 0.999
+sweeps: 20
+cap: 1.0
+target_threshold: 0.05
+hide_unseen_target: false
+subtarget_bonus: 1.0
+subtarget_search: 3     # the sub-target prefers free ground, then danger, near Fig. 9's cell
+virtual_target: true    # a sub-target on danger gets a target cell's reward
+patience: 12            # decisions without progress before danger counts as free ground
+relief: 0.3
+split_modes: true
+max_turn: 0.35          # rad per step: the camera sees 30 degrees either side
+careful: true
+step_limit: 0.3
+guard_steps: 4
+memory_frames: 8
+rectifier: true         # unused by the heading step
