@@ -58,12 +58,12 @@ class MDPConfig:
     subtarget_search: int = _knob(3, "border cells searched either side of Fig. 9's cell for "
                                   "one the reward file rates free, else danger; 0: Fig. 9's "
                                   "cell only", "count")
-    virtual_target: bool = _knob(True, "a sub-target on a danger cell gets a target cell's "
-                                 "reward (Fig. 7's virtual target)", "bool")
-    patience: int = _knob(12, "decisions without progress after which danger counts as free "
-                          "ground until relief metres nearer; 0: never", "count")
-    relief: float = _knob(0.3, "metres nearer the goal than where patience ran out that "
-                          "restore it", "number")
+    virtual_target: bool = _knob(True, "a sub-target on a danger cell (no obstacle) gets a "
+                                 "target cell's reward (Fig. 7's virtual target)", "bool")
+    stalled_horizon: int = _knob(12, "decisions without progress over which the reward "
+                                 "file's input stalled rises to 1; 0 keeps it at 0", "count")
+    relief: float = _knob(0.3, "metres nearer the goal than where stalled reached 1 before it "
+                          "falls back to 0", "number")
     split_modes: bool = _knob(True, "when eq. 39 averages two good sides into a poor cell, "
                               "average the stronger side only", "bool")
     max_turn: float | None = _knob(0.35, "turn limit per step in rad; null turns by the full "

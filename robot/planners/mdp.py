@@ -30,23 +30,36 @@ from .near_cells import NearCells
 __all__ = ["MDPPlanner", "Progress"]
 
 
+ZERO = 0.125
+"""A fraction below this is Fig. 15's Zero (where Zero and Small cross)."""
+
+
 @dataclass
 class Progress:
-    """How long the robot has got no nearer the goal, for patience: one episode's state."""
+    """How long the robot has got no nearer the goal (by 5 cm): one episode's state.
+
+    `level` rises from 0 to 1 over ``horizon`` such decisions; at 1 it holds until the robot
+    is ``relief`` metres nearer than where it got there, so a danger passage that meant no
+    progress at first is not given up half-way across.
+    """
 
     best: float = float("inf")
     stalled: int = 0
-    relaxed_at: float | None = None
+    held_at: float | None = None
 
-    def track(self, distance: float, patience: int, relief: float) -> None:
-        if self.relaxed_at is not None and distance < self.relaxed_at - relief:
-            self.relaxed_at, self.best, self.stalled = None, distance, 0
-        if distance < self.best - 0.05:
+    def track(self, distance: float, horizon: int, relief: float) -> float:
+        """Count this decision; the level the reward file's ``stalled`` input gets."""
+        if self.held_at is not None and distance < self.held_at - relief:
+            self.held_at, self.best, self.stalled = None, distance, 0  # progress at last
+        elif distance < self.best - 0.05:
             self.best, self.stalled = distance, 0
         else:
             self.stalled += 1
-        if patience and self.relaxed_at is None and self.stalled >= patience:
-            self.relaxed_at = distance
+        if not horizon:
+            return 0.0
+        if self.held_at is None and self.stalled >= horizon:
+            self.held_at = distance
+        return 1.0 if self.held_at is not None else self.stalled / horizon
 
 
 @dataclass
@@ -56,7 +69,7 @@ class MDPPlanner:
     # what `rewards` passes each rule file and what `decide` reads back, in argument order
     RULEBASES: ClassVar[Mapping[str, Interface]] = {
         "reward": Interface({"obstacle": (), "danger": (), "free": (), "target": ()},
-                            ("reward",)),
+                            ("reward",), optional={"stalled": ()}),
         "heading": Interface({"value": SHAPE}, ("phi",)),
     }
 
@@ -66,6 +79,8 @@ class MDPPlanner:
     name: str = "fuzzy-mdp"
     value_iteration: ValueIteration = field(init=False)
     _target_reward: float = field(init=False, repr=False)
+    _floors: tuple[float, float] = field(init=False, repr=False)
+    _stalled: float = field(default=0.0, init=False, repr=False)
     _progress: Progress = field(init=False, repr=False)
     _step: HeadingStep | NearCells = field(init=False, repr=False)
 
@@ -74,48 +89,55 @@ class MDPPlanner:
         if c.action == "heading" and self.heading is None:
             raise ValueError("action heading needs the heading rule file")
         self.value_iteration = ValueIteration(gamma=c.gamma, sweeps=c.sweeps, cap=c.cap)
-        self._target_reward = float(self.rewards(ViewGrid.uniform("target"))[0, 0])
+        pure = {k: float(self.rewards(ViewGrid.uniform(k))[0, 0])
+                for k in ("target", "free", "danger", "obstacle")}
+        self._target_reward = pure["target"]
+        # what the reward file rates free ground, then danger: halfway between the pure cells
+        self._floors = ((pure["free"] + pure["danger"]) / 2,
+                        (pure["danger"] + pure["obstacle"]) / 2)
         self.reset()
 
     def reset(self) -> None:
-        self._progress = Progress()
+        self._progress, self._stalled = Progress(), 0.0
         if self.config.action == "heading":
             assert self.heading is not None
             self._step = HeadingStep.of(self.config, self.heading)
         else:
             self._step = NearCells(rectifier=self.config.rectifier)
 
-    @property
-    def relaxed(self) -> bool:
-        """Whether danger currently counts as free ground (patience ran out)."""
-        return self._progress.relaxed_at is not None
-
     def rewards(self, grid: ViewGrid, *, target: bool = True) -> np.ndarray:
-        """The reward file's value of every cell, (5, 5); ``target=False`` hides the target."""
+        """The reward file's value of every cell, (5, 5); ``target=False`` hides the target.
+        A file that declares ``stalled`` gets how long the robot has made no progress."""
+        extra = {"stalled": self._stalled} if self._wants_stalled else {}
         out = self.reward.evaluate(obstacle=grid.obstacle, danger=grid.danger, free=grid.free,
-                                   target=grid.target if target else np.zeros(SHAPE))["reward"]
+                                   target=grid.target if target else np.zeros(SHAPE),
+                                   **extra)["reward"]
         return np.asarray(out, dtype=float)
+
+    @property
+    def _wants_stalled(self) -> bool:
+        return any(v.name == "stalled" for v in self.reward.rule_base.inputs)
 
     def reward_map(self, observation: Observation) -> np.ndarray:
         """The cell rewards, with the sub-target's bonus when the target is out of view."""
         c, grid = self.config, observation.grid
-        if self.relaxed:
-            p = grid.probabilities
-            grid = ViewGrid.from_planes(obstacle=p[0], free=p[1] + p[2], target=p[3])
-        visible = target_visible(observation.grid, c.target_threshold)
+        visible = target_visible(grid, c.target_threshold)
         rewards = self.rewards(grid, target=visible or not c.hide_unseen_target)
         if not visible:
             cell = self._subtarget(rewards, subtarget_cell(goal_bearing(observation)))
-            if c.virtual_target and -5.0 < rewards[cell] <= -1.0:
-                # a sub-target on danger is a virtual target: what Table 5 gives a target cell
+            on_danger = grid.obstacle[cell] < ZERO <= grid.danger[cell] \
+                and rewards[cell] <= self._floors[0]
+            if c.virtual_target and on_danger:
+                # a sub-target on danger is a virtual target: what the file gives a target cell
                 rewards[cell] = max(rewards[cell] + c.subtarget_bonus, self._target_reward)
             else:
                 rewards[cell] += c.subtarget_bonus
         return rewards
 
     def _subtarget(self, rewards: np.ndarray, cell: tuple[int, int]) -> tuple[int, int]:
-        """The border cell towards the goal, or its nearest neighbour along the border with
-        free ground, else with danger; never an obstacle when anything else is near."""
+        """The border cell towards the goal, or its nearest neighbour along the border that the
+        reward file rates free, else danger (`_floors`); never an obstacle when anything else
+        is near. Editing the file's prices moves the floors with them."""
         search = self.config.subtarget_search
         if not search:
             return cell
@@ -123,7 +145,7 @@ class MDPPlanner:
         k = border.index(cell)
         near = [c for c in sorted(border, key=lambda c: abs(border.index(c) - k))
                 if abs(border.index(c) - k) <= search]
-        for floor in (-1.0, -5.0):
+        for floor in self._floors:
             for candidate in near:
                 if rewards[candidate] > floor:
                     return candidate
@@ -131,8 +153,8 @@ class MDPPlanner:
 
     def decide(self, observation: Observation) -> Move:
         o, c = observation, self.config
-        self._progress.track(float(np.hypot(o.goal_x - o.x, o.goal_y - o.y)), c.patience,
-                             c.relief)
+        self._stalled = self._progress.track(float(np.hypot(o.goal_x - o.x, o.goal_y - o.y)),
+                                             c.stalled_horizon, c.relief)
         values = self.value_iteration.run(self.reward_map(o))
         if isinstance(self._step, HeadingStep):
             return self._step.move(values, o)

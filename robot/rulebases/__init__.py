@@ -12,7 +12,7 @@ from __future__ import annotations
 import importlib.resources
 import os
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import fuzzyrules
@@ -41,15 +41,22 @@ def rulebase_path(name: str, overrides: Overrides | None = None) -> Path:
 class Interface:
     """What a planner gives a rule base and reads back: each input with its array shape (``()``
     for a plain input, which the planner may still pass a whole grid to evaluate per cell), and
-    the outputs. Extra outputs are allowed: the planner ignores them."""
+    the outputs. Extra outputs are allowed: the planner ignores them. An ``optional`` input is
+    supplied only to a file that declares it."""
 
     inputs: Mapping[str, tuple[int, ...]]
     outputs: tuple[str, ...]
+    optional: Mapping[str, tuple[int, ...]] = field(default_factory=dict)
 
     def describe(self) -> str:
+        may = f" (and may have {', '.join(_shaped(n, s) for n, s in self.optional.items())})" \
+            if self.optional else ""
         return (f"{_plural('input', list(self.inputs))} "
                 f"{', '.join(_shaped(n, s) for n, s in self.inputs.items())} and "
-                f"{_plural('output', self.outputs)} {', '.join(self.outputs)}")
+                f"{_plural('output', self.outputs)} {', '.join(self.outputs)}{may}")
+
+    def accepts(self) -> Mapping[str, tuple[int, ...]]:
+        return {**self.inputs, **self.optional}
 
 
 def _shaped(name: str, shape: tuple[int, ...]) -> str:
@@ -73,12 +80,13 @@ def check_interface(rule_base: fuzzyrules.RuleBase, name: str, needs: Interface)
     inputs.update((v.name, ((), v.span)) for v in rule_base.inputs if v.array is None)
     outputs = {o.name: o.span for o in rule_base.outputs}
     # a missing name is shown at a name the planner does not know (a rename, most likely)
-    unknown = [span for n, (_, span) in inputs.items() if n not in needs.inputs]
+    accepted = needs.accepts()
+    unknown = [span for n, (_, span) in inputs.items() if n not in accepted]
     input_at = next(iter(unknown + [span for _, span in inputs.values()]), None)
     output_at = next(iter([s for n, s in outputs.items() if n not in needs.outputs]
                           + list(outputs.values())), None)
     missing = [n for n in needs.inputs if n not in inputs]
-    extra = [_shaped(n, shape) for n, (shape, _) in inputs.items() if n not in needs.inputs]
+    extra = [_shaped(n, shape) for n, (shape, _) in inputs.items() if n not in accepted]
     lacking = [n for n in needs.outputs if n not in outputs]
     problems: list[tuple[Span | None, str, str]] = []
     if missing:
@@ -86,9 +94,9 @@ def check_interface(rule_base: fuzzyrules.RuleBase, name: str, needs: Interface)
     if extra:
         problems.append((input_at, "RN102", f"unexpected {_quoted('input', extra)}"))
     problems += [(span, "RN103", f"input {_shaped(n, shape)!r} should be "
-                                 f"{_shaped(n, needs.inputs[n])!r}")
+                                 f"{_shaped(n, accepted[n])!r}")
                  for n, (shape, span) in inputs.items()
-                 if n in needs.inputs and shape != needs.inputs[n]]
+                 if n in accepted and shape != accepted[n]]
     if lacking:
         problems.append((output_at, "RN101", f"missing {_quoted('output', lacking)}"))
     if problems:

@@ -33,7 +33,8 @@ def test_every_preset_sets_every_knob(name: str) -> None:
 
 def test_the_paper_preset_turns_every_addition_off() -> None:
     paper = preset("paper")
-    assert (paper.subtarget_search, paper.patience, paper.guard_steps, paper.memory_frames) \
+    assert (paper.subtarget_search, paper.stalled_horizon, paper.guard_steps,
+            paper.memory_frames) \
         == (0, 0, 0, 0)
     assert not (paper.virtual_target or paper.split_modes or paper.careful)
     assert paper.max_turn is None and paper.step_limit is None

@@ -11,7 +11,7 @@ hide_unseen_target: false
 subtarget_bonus: 1.0
 subtarget_search: 3     # the sub-target prefers free ground, then danger, near Fig. 9's cell
 virtual_target: true    # a sub-target on danger gets a target cell's reward
-patience: 12            # decisions without progress before danger counts as free ground
+stalled_horizon: 12     # reward.rules lets danger count as free as `stalled` reaches 1
 relief: 0.3
 split_modes: true
 max_turn: 0.35          # rad per step: the camera sees 30 degrees either side

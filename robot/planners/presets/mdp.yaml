@@ -12,7 +12,7 @@ hide_unseen_target: true  # eq. 35: out of view, the sub-target stands in for th
 subtarget_bonus: 1.0
 subtarget_search: 0
 virtual_target: false
-patience: 0
+stalled_horizon: 0
 relief: 0.3
 split_modes: false
 max_turn: null
