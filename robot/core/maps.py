@@ -29,9 +29,10 @@ __all__ = [
     "rasterise",
 ]
 
-DANGER_COST = 4.0
-"""Extra cost per metre on danger: a danger metre costs five free metres, the ratio of the
-paper's Table 5 rewards for free ground (-0.2) and plain danger (-1.0)."""
+DANGER_COST = 9.0
+"""Extra cost per metre on danger: a danger metre costs ten free metres, the ratio of the
+rewards of plain danger (-2) and free ground (-0.2) in Table 5, `DANGER` and `FREE` of
+robot/rulebases/reward.rules (a test keeps the two equal)."""
 
 Point = tuple[float, float]
 _OCTILE_SLACK = math.sqrt(4 - 2 * math.sqrt(2))  # max octile / Euclidean distance ratio

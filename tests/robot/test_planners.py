@@ -8,7 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import fuzzyrules
 from robot.core.grid import ViewGrid
+from robot.core.maps import DANGER_COST
 from robot.planners import PLANNERS, Observation, make_planner
 from robot.planners.base import Move, border_cells, subtarget_cell
 from robot.planners.heading_step import heading_cells, normalise
@@ -168,3 +170,8 @@ def test_mdp_rectifier_never_reverses_the_side_step_on_consecutive_steps() -> No
     second = look(planner, grid(obstacle=right))
     assert first.left > 0 and second == Move(0.1, 0.0, 0.0)
     assert look(planner, grid(obstacle=right)).left < 0  # the flag was reset
+
+
+def test_the_oracle_prices_danger_at_the_reward_files_danger_free_ratio() -> None:
+    prices = {c.name: c.value for c in fuzzyrules.load(RULEBASE_DIR / "reward.rules").constants}
+    assert prices["DANGER"] / prices["FREE"] == pytest.approx(1 + DANGER_COST)  # -2 / -0.2
