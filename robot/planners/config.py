@@ -40,7 +40,7 @@ class MDPConfig:
     """How the MDP planner decides. The defaults are the `default` preset (ours); the `paper`
     preset turns every addition off. Episode state lives in the planner, never here."""
 
-    reward: str = _knob("reward.rules", "the cell reward's rule file (a shipped name or a "
+    reward: str = _knob("reward-stalled.rules", "the cell reward's rule file (a shipped name or a "
                         "path): Table 5, or eq. 35/40 as linear rules", "file")
     heading: str = _knob("heading.rules", "the heading's rule file (Table 4, eqs. 38-39); "
                          "read when action is heading", "file")

@@ -69,12 +69,12 @@ def test_the_shipped_rule_bases_pass_with_one_line_per_check(
         monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(ROOT)
     code, out, err = cli("robot/rulebases")
-    assert (code, err) == (0, "All 25 checks hold in 7 files.\n")
+    assert (code, err) == (0, "All 29 checks hold in 8 files.\n")
     lines = out.splitlines()
     assert all(re.match(r"robot/rulebases/[\w-]+\.rules:\d+:\d+: (ok|suppressed): ", x)
                for x in lines)
-    assert "robot/rulebases/reward.rules:89:1: ok: coverage = 0.00193045 >= 0.0015" in lines
-    assert ("robot/rulebases/reward.rules:34:8: ok: coverage of 'reward' is 0.00193 >= the file's "
+    assert "robot/rulebases/reward.rules:73:1: ok: coverage = 0.00193045 >= 0.0015" in lines
+    assert ("robot/rulebases/reward.rules:26:8: ok: coverage of 'reward' is 0.00193 >= the file's "
             "own threshold 0.0015") in lines
     assert ("robot/rulebases/heading.rules:32:8: suppressed: coverage of 'phi' is 0, below the "
             "threshold 0.01, by design ('# noqa: FR310')") in lines

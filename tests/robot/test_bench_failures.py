@@ -37,7 +37,7 @@ def test_an_error_in_a_worker_becomes_a_failed_row(tmp_path: Path) -> None:
     assert row["scenario"] == "fig06-potential-field" and row["planner"] == "fuzzy-mdp"
     assert (row["reached"], row["stop_reason"], row["steps"]) == ("False", "error", "")
     assert row["error"] == (
-        "InputError: FR301 no rule fired for output 'reward' at obstacle=1, danger=0, free=0, "
+        "InputError: FR301 no rule fired for output 'reward' at obstacle=0, danger=0, free=1, "
         "target=0, and the output has no default; declare one, e.g. ', default 0'")
     assert "| fuzzy-mdp | 1 | 0% | 0% | 0 | 0.00 | nan | nan | nan | 1 |" in result.stdout
 

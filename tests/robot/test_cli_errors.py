@@ -41,6 +41,6 @@ def test_a_rule_file_failing_mid_episode_is_one_message(tmp_path: Path) -> None:
     assert result.returncode == 1
     assert result.stderr.splitlines()[-1] == (
         "robot-nav run: a rule file failed during the episode: FR301 no rule fired for output "
-        "'reward' at obstacle=1, danger=0, free=0, target=0, and the output has no default; "
+        "'reward' at obstacle=0, danger=0, free=1, target=0, and the output has no default; "
         "declare one, e.g. ', default 0'")
     assert "Traceback" not in result.stderr

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,6 +15,7 @@ from robot.core.motion import Move
 from robot.planners import Observation, make_planner
 from robot.planners.config import MDPConfig, preset
 from robot.planners.mdp import MDPPlanner, Progress
+from robot.rulebases import RULEBASE_DIR
 
 PAPER = preset("paper")
 
@@ -47,12 +49,12 @@ def test_stalled_rises_over_the_horizon_and_holds_until_relief() -> None:
 def test_a_stalled_robot_prices_danger_as_free_through_the_reward_file() -> None:
     danger = np.zeros((5, 5))
     danger[:, 2] = 1.0
-    p = planner(stalled_horizon=2)
+    p = planner(stalled_horizon=2, reward="reward-stalled.rules")
     fresh = p.rewards(view(danger=danger))[0, 2]
     for _ in range(3):  # three decisions at one distance: stalled reaches 2/2
         p.decide(at(view(danger=danger)))
     stalled = p.rewards(view(danger=danger))[0, 2]
-    # reward.rules: Table 5's Danger -2 at stalled 0; rules D31 and 31 swap at stalled 1, so
+    # reward-stalled.rules: Danger -2 at stalled 0; rules D31 and 31 swap at stalled 1, so
     # the cell is priced as free ground, FREE = -0.2 (within the other rules' ~0.01)
     assert fresh == pytest.approx(-2.0, abs=0.01) and stalled == pytest.approx(-0.2, abs=0.01)
 
@@ -147,3 +149,14 @@ def test_every_knob_has_a_test_here_or_in_test_planner_config() -> None:
     tested = {"stalled_horizon", "relief", "virtual_target", "subtarget_search", "max_turn",
               "step_limit", "guard_steps", "memory_frames", "split_modes"}
     assert tested <= {f.name for f in dataclasses.fields(MDPConfig)}
+
+
+def test_reward_stalled_is_table_5_with_the_stalled_rules_only() -> None:
+    # the language has no include: the default preset's file repeats Table 5's 34 rules
+    rules = Path(RULEBASE_DIR)
+    table5 = [x for x in (rules / "reward.rules").read_text().splitlines()
+              if x.startswith("rule ")]
+    stalled = [x.replace(" and stalled is not long", "") for x in
+               (rules / "reward-stalled.rules").read_text().splitlines()
+               if x.startswith("rule ") and "stalled is long" not in x]
+    assert len(table5) == 34 and stalled == table5

@@ -1,6 +1,6 @@
 # Ours: the paper's method (see paper.yaml) with the additions that let a simulated NAO walk
 # rooms it has never seen (docs/planners.md says why each exists). `fuzzy-mdp` runs this.
-reward: reward.rules
+reward: reward-stalled.rules  # Table 5 and the `stalled` rules
 heading: heading.rules
 action: heading
 gamma: 0.999
@@ -11,7 +11,7 @@ hide_unseen_target: false
 subtarget_bonus: 1.0
 subtarget_search: 3     # the sub-target prefers free ground, then danger, near Fig. 9's cell
 virtual_target: true    # a sub-target on danger gets a target cell's reward
-stalled_horizon: 12     # reward.rules lets danger count as free as `stalled` reaches 1
+stalled_horizon: 12     # reward-stalled.rules prices danger as free as `stalled` nears 1
 relief: 0.3
 split_modes: true
 max_turn: 0.35          # rad per step: the camera sees 30 degrees either side

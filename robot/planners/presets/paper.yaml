@@ -14,7 +14,7 @@ hide_unseen_target: false  # the authors' danger program passes every cell's tar
 subtarget_bonus: 1.0    # eq. 35: +1 on the sub-target
 subtarget_search: 0     # Fig. 9's cell only
 virtual_target: false
-stalled_horizon: 0      # reward.rules is Table 5 exactly at stalled = 0
+stalled_horizon: 0      # reward.rules has no `stalled`: Table 5 as published
 relief: 0.3             # unused while stalled_horizon is 0
 split_modes: false      # eq. 39 as published
 max_turn: null          # turn by the full heading (authors)
