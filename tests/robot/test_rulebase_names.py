@@ -19,7 +19,7 @@ RULES = ROOT / "robot" / "rulebases"
 FIG06 = str(ROOT / "robot" / "scenarios" / "fig06.yaml")
 HEADING = "(the heading rule file must have input value[5, 5] and output phi)"
 REWARD = ("(the reward rule file must have inputs obstacle, danger, free, target and output "
-          "reward)")
+          "reward (and may have stalled))")
 LINGUISTIC = ("(the linguistic rule file must have inputs obstacle[5, 5], target[5, 5] and "
               "outputs fx, fy)")
 
@@ -112,7 +112,8 @@ def test_the_command_line_refuses_a_renamed_phi_before_any_episode(tmp_path: Pat
 
 
 @pytest.mark.parametrize(("planners", "rulebase", "message"), [
-    (["mdp"], "reward=x.rules", "--rulebase reward=x.rules: the planner mdp uses no rule file"),
+    (["bug2"], "reward=x.rules", "--rulebase reward=x.rules: the planner bug2 uses no rule file"),
+    (["mdp"], "heading=x.rules", "--rulebase heading=x.rules: the planner mdp uses only reward"),
     (["fuzzy-mdp"], "linguistic=x.rules",
      "--rulebase linguistic=x.rules: the planner fuzzy-mdp uses only reward, heading"),
     (["bug2", "linguistic"], "heading=x.rules",
