@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import csv
+import dataclasses
 import fcntl
+import hashlib
 import json
 import math
 import multiprocessing
@@ -28,10 +29,14 @@ from typing import Any
 from .commands import CommandError, UsageError, configurations, options, reachable
 from .core.scenario import Scenario, load_scenario
 from .episodes import Configured, run_named
+from .planners import config_rulebases, rulebases_used
+from .progress import Progress
+from .results import ResultsFile, episode_key, read_rows
+from .rulebases import rulebase_path
 from .sim.generate import generate_scenarios
 from .sim.runner import METRICS, EpisodeOptions, EpisodeResult
 
-__all__ = ["bench", "results_table", "run_jobs", "worker_count"]
+__all__ = ["bench", "results_table", "run_jobs", "summarize", "worker_count"]
 
 
 @dataclass(frozen=True)
@@ -43,6 +48,25 @@ class _Job:
     plots: str
     timeout: float | None
     configured: Configured = field(default_factory=Configured)  # its preset and knobs, if any
+
+    @property
+    def key(self) -> str:
+        """What defines this episode, hashed: rerunning the same key gives the same row."""
+        options = {k: v for k, v in dataclasses.asdict(self.options).items()
+                   if k not in ("rulebases", "keep_stages", "gui")}
+        return episode_key({"scenario": dataclasses.asdict(self.scenario),
+                            "planner": self.planner, "configured": self.configured.metrics(),
+                            "rule_files": _rule_file_hashes(self), "options": options})
+
+
+def _rule_file_hashes(job: _Job) -> dict[str, str]:
+    """The contents, hashed, of every rule file the job's planner reads: an edited file is
+    another episode, though its path is the same."""
+    config = job.configured.config
+    files: dict[str, Any] = dict(config_rulebases(config)) if config else {}
+    files.update(job.options.rulebases)
+    return {name: hashlib.sha256(rulebase_path(name, files).read_bytes()).hexdigest()
+            for name in rulebases_used(job.planner, config)}
 
 
 class _Expired(BaseException):
@@ -151,19 +175,38 @@ def _locked(out: Path) -> Iterator[None]:
 
 def _bench(args: argparse.Namespace, jobs: list[_Job]) -> int:
     out = jobs[0].out
+    results = ResultsFile(out / "results.csv", resume=args.resume)
+    try:
+        todo = [j for j in jobs if j.key not in results.done]
+        if args.resume:
+            print(f"resuming: {len(jobs) - len(todo)} of {len(jobs)} episodes are in "
+                  f"{results.path}", file=sys.stderr)
+        if todo:
+            _run(args, todo, results)
+    except KeyboardInterrupt:
+        results.close()
+        print(f"robot-nav bench: interrupted; {len(results.rows)} of {len(jobs)} episodes are "
+              f"in {results.path}; run the same command with --resume to finish them",
+              file=sys.stderr)
+        return 130
+    rows = results.finish()
+    return _summarize(rows, out, args.planner)
+
+
+def _run(args: argparse.Namespace, jobs: list[_Job], results: ResultsFile) -> None:
     workers = worker_count(args.workers, len(jobs))
     print(f"{len(jobs)} episode{'s' if len(jobs) > 1 else ''} in {workers} worker "
           f"process{'es' if workers > 1 else ''}", file=sys.stderr)
-    rows = []
-    for k, metrics in enumerate(run_jobs(jobs, workers), start=1):
-        rows.append(metrics)
-        done = int(30 * k / len(jobs))
-        print(f"\r[{'#' * done}{'.' * (30 - done)}] {k}/{len(jobs)} episodes",
-              end="", file=sys.stderr, flush=True)
-    print(file=sys.stderr)
-    rows.sort(key=lambda m: (m["planner"], m["scenario"]))
-    _write_csv(rows, out / "results.csv")
-    table = results_table(rows, args.planner)
+    with Progress(len(jobs)) as progress:
+        for job, row in run_jobs(jobs, workers):
+            results.append({**job.configured.metrics(), **row, "key": job.key})
+            progress.update(row["scenario"], row["planner"], row["error"])
+
+
+def _summarize(rows: list[dict[str, Any]], out: Path, planners: list[str]) -> int:
+    """results.md from the rows, the table printed, and the count of failed rows: exit 1
+    when any failed."""
+    table = results_table(rows, planners)
     (out / "results.md").write_text(table)
     print(table, end="")
     print(f"wrote {out / 'results.csv'} and {out / 'results.md'}")
@@ -174,20 +217,34 @@ def _bench(args: argparse.Namespace, jobs: list[_Job]) -> int:
     return 1 if failed else 0
 
 
+def summarize(args: argparse.Namespace) -> int:
+    """``robot-nav summarize DIR``: results.md again from DIR/results.csv (after --resume, an
+    interrupted bench, or an edit of the rows)."""
+    path = Path(args.folder) / "results.csv"
+    if not path.is_file():
+        raise CommandError(f"{path}: no such file (robot-nav bench writes it)")
+    rows = read_rows(path)
+    if not rows:
+        raise CommandError(f"{path}: no episodes in it")
+    return _summarize(rows, Path(args.folder), list(dict.fromkeys(r["planner"] for r in rows)))
+
+
 def run_jobs(jobs: list[_Job], workers: int,
-             work: Callable[[_Job], dict[str, Any]] = _work) -> Iterator[dict[str, Any]]:
-    """Each job's row as it finishes. A worker that dies outright (killed, out of memory, a
+             work: Callable[[_Job], dict[str, Any]] = _work
+             ) -> Iterator[tuple[_Job, dict[str, Any]]]:
+    """Each job with its row, as it finishes. A worker that dies outright (killed, out of memory, a
     crash in native code) breaks the pool: the episodes it takes with it become failed rows,
     where multiprocessing.Pool would wait for them for ever."""
     pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
     try:
         futures = {pool.submit(work, job): job for job in jobs}
         for future in as_completed(futures):
+            job = futures[future]
             try:
-                yield future.result()
+                yield job, future.result()
             except BrokenProcessPool:
-                yield _failed(futures[future], "WorkerDied: a worker process died (killed or "
-                              "crashed) before this episode finished")
+                yield job, _failed(job, "WorkerDied: a worker process died (killed or "
+                                   "crashed) before this episode finished")
     except BaseException:  # Ctrl-C, or the reader stopped: no episode may run on unseen
         _stop(pool)
         raise
@@ -203,15 +260,6 @@ def _stop(pool: ProcessPoolExecutor) -> None:
         process.terminate()
     for process in processes:
         process.join(5)
-
-
-def _write_csv(rows: list[dict[str, Any]], path: Path) -> None:
-    fields = [k for k in METRICS if k != "rulebases"]
-    with path.open("w", newline="") as f:
-        writer = csv.DictWriter(f, [*fields, "error"], extrasaction="ignore",
-                                lineterminator="\n")
-        writer.writeheader()
-        writer.writerows(rows)
 
 
 def results_table(rows: list[dict[str, Any]], planners: list[str]) -> str:

@@ -1,4 +1,5 @@
-"""The ``robot-nav`` console script (also ``python -m robot``): run, bench, generate, planners.
+"""The ``robot-nav`` console script (also ``python -m robot``): run, bench, summarize, generate,
+planners.
 
 Exit codes: 0 success, 1 a bad scenario, rule file or input (or an internal error, reported in
 one line), 2 a usage error. Progress goes to stderr, results to stdout; no command prints a
@@ -145,7 +146,12 @@ def _parser() -> argparse.ArgumentParser:
                        help="give up an episode after this long: a failed row (default: none)")
     bench.add_argument("--plots", choices=("failures", "all", "none"), default="failures",
                        help="which episodes get a path.png")
+    bench.add_argument("--resume", action="store_true",
+                       help="keep the finished episodes of DIR/results.csv and run only the "
+                            "rest (failed rows run again)")
     _episode_options(bench)
+    summary = commands.add_parser("summarize", help="results.md again from a bench's results.csv")
+    summary.add_argument("folder", metavar="DIR", help="a robot-nav bench --out folder")
     commands.add_parser("planners", help="the planners, the presets and every knob")
     gen = commands.add_parser("generate", help="write solvable random scenarios")
     gen.add_argument("--family", choices=list(FAMILIES),
@@ -173,7 +179,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_FAILED
     try:
         handler = {"run": commands.run, "bench": batch.bench, "generate": commands.generate,
-                   "planners": commands.planners}[args.command]
+                   "planners": commands.planners, "summarize": batch.summarize}[args.command]
         return handler(args)
     except fuzzyrules.RuleBaseError as exc:
         print(exc.render(), file=sys.stderr)

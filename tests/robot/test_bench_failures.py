@@ -62,7 +62,8 @@ def test_a_worker_that_dies_outright_becomes_a_failed_row_not_a_hang(tmp_path: P
 
     scenario = load_scenario(FIG06)
     jobs = [_Job(scenario, "mdp", EpisodeOptions(), tmp_path, "none", None)]
-    [row] = list(run_jobs(jobs, 1, work=die_on_fig06))
+    [(job, row)] = list(run_jobs(jobs, 1, work=die_on_fig06))
+    assert job is jobs[0]
     assert (row["scenario"], row["stop_reason"], row["error"]) == (
         "fig06-potential-field", "error",
         "WorkerDied: a worker process died (killed or crashed) before this episode finished")
