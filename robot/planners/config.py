@@ -58,6 +58,13 @@ class MDPConfig:
     subtarget_search: int = _knob(3, "border cells searched either side of Fig. 9's cell for "
                                   "one the reward file rates free, else danger; 0: Fig. 9's "
                                   "cell only", "count")
+    free_floor: float | None = _knob(-1.0, "a border cell whose reward is above this is free "
+                                     "ground to the sub-target search (ours: Table 5's scale); "
+                                     "null: halfway between the file's pure free and danger "
+                                     "cells", "optional-number")
+    danger_floor: float | None = _knob(-5.0, "else one above this is crossable danger (ours); "
+                                       "null: halfway between the file's pure danger and "
+                                       "obstacle cells", "optional-number")
     virtual_target: bool = _knob(True, "a sub-target on a danger cell (no obstacle) gets a "
                                  "target cell's reward (Fig. 7's virtual target)", "bool")
     stalled_horizon: int = _knob(12, "decisions without progress over which the reward "

@@ -93,9 +93,12 @@ class MDPPlanner:
         pure = {k: float(self.rewards(ViewGrid.uniform(k))[0, 0])
                 for k in ("target", "free", "danger", "obstacle")}
         self._target_reward = pure["target"]
-        # what the reward file rates free ground, then danger: halfway between the pure cells
-        self._floors = ((pure["free"] + pure["danger"]) / 2,
-                        (pure["danger"] + pure["obstacle"]) / 2)
+        # what the sub-target search rates free ground, then danger: the configuration's
+        # floors, else halfway between the reward file's pure cells
+        self._floors = (c.free_floor if c.free_floor is not None
+                        else (pure["free"] + pure["danger"]) / 2,
+                        c.danger_floor if c.danger_floor is not None
+                        else (pure["danger"] + pure["obstacle"]) / 2)
         self.reset()
 
     def reset(self) -> None:

@@ -10,6 +10,8 @@ target_threshold: 0.05
 hide_unseen_target: false
 subtarget_bonus: 1.0
 subtarget_search: 3     # the sub-target prefers free ground, then danger, near Fig. 9's cell
+free_floor: -1.0           # ours: a border cell above this is free ground (Table 5's scale)
+danger_floor: -5.0         # ours: else one above this is crossable danger
 virtual_target: true    # a sub-target on danger gets a target cell's reward
 stalled_horizon: 12     # reward-stalled.rules prices danger as free as `stalled` nears 1
 relief: 0.3

@@ -11,6 +11,8 @@ target_threshold: 0.3   # the authors' MDP: some cell over 30% target
 hide_unseen_target: true  # eq. 35: out of view, the sub-target stands in for the target
 subtarget_bonus: 1.0
 subtarget_search: 0
+free_floor: null
+danger_floor: null
 virtual_target: false
 stalled_horizon: 0
 relief: 0.3

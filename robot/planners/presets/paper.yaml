@@ -13,6 +13,8 @@ target_threshold: 0.05  # authors' danger program: some cell over 5% target
 hide_unseen_target: false  # the authors' danger program passes every cell's target fraction
 subtarget_bonus: 1.0    # eq. 35: +1 on the sub-target
 subtarget_search: 0     # Fig. 9's cell only
+free_floor: null           # unused: Fig. 9's cell only
+danger_floor: null
 virtual_target: false
 stalled_horizon: 0      # reward.rules has no `stalled`: Table 5 as published
 relief: 0.3             # unused while stalled_horizon is 0
