@@ -8,9 +8,16 @@
 from __future__ import annotations
 
 from .engine.engine import Engine, Explanation
-from .errors import Diagnostic, FuzzyRulesError, InputError, RuleBaseError
+from .errors import (
+    Diagnostic,
+    ExportError,
+    FuzzyRulesError,
+    InputError,
+    RuleBaseError,
+    RuleFileNotFoundError,
+)
 from .loading import dump, load, loads
-from .rule_base import RuleBase
+from .rule_base import RuleBase, Variables
 
 __version__ = "0.1.0"
 
@@ -18,10 +25,13 @@ __all__ = [
     "Diagnostic",
     "Engine",
     "Explanation",
+    "ExportError",
     "FuzzyRulesError",
     "InputError",
     "RuleBase",
     "RuleBaseError",
+    "RuleFileNotFoundError",
+    "Variables",
     "__version__",
     "dump",
     "load",

@@ -3,15 +3,18 @@
 from __future__ import annotations
 
 import enum
+import errno
 import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 __all__ = [
     "Diagnostic",
+    "ExportError",
     "FuzzyRulesError",
     "InputError",
     "RuleBaseError",
+    "RuleFileNotFoundError",
     "Severity",
     "Span",
     "render",
@@ -89,11 +92,26 @@ def render(diagnostic: Diagnostic, source: str | None, *, context: bool = True) 
         width = max(diagnostic.end_column - diagnostic.column, 1)
     else:
         width = max(len(line) - start, 1)
+    line, start, width = _window(line, start, width)
     # Keep tabs as tabs so the caret lines up whatever the terminal's tab width.
     pad = "".join(ch if ch == "\t" else " " for ch in line[:start])
     gutter = f"{diagnostic.line:>5} | "
     underline = "^" + "~" * (width - 1)
     return f"{text}\n{gutter}{line}\n{' ' * (len(gutter) - 2)}| {pad}{underline}"
+
+
+WINDOW = 80  # characters shown either side of the column on a longer line
+
+
+def _window(line: str, start: int, width: int) -> tuple[str, int, int]:
+    """At most `WINDOW` characters either side of ``start``, elided with ``...``: a generated
+    or minified file's one long line would otherwise flood the terminal."""
+    if len(line) <= 2 * WINDOW + width:
+        return line, start, width
+    low, high = max(start - WINDOW, 0), min(start + width + WINDOW, len(line))
+    head, tail = ("..." if low else ""), ("..." if high < len(line) else "")
+    width = min(width, high - start)
+    return head + line[low:high] + tail, start - low + len(head), width
 
 
 class FuzzyRulesError(Exception):
@@ -145,6 +163,20 @@ class RuleBaseError(FuzzyRulesError, ValueError):
     def __reduce__(self) -> tuple[type[RuleBaseError], tuple[tuple[Diagnostic, ...], str | None]]:
         # pickle (e.g. a worker process's error) rebuilds from the diagnostics, not the text
         return type(self), (self.diagnostics, self.source)
+
+
+class RuleFileNotFoundError(RuleBaseError, FileNotFoundError):
+    """A rule file that does not exist (FR000): ``except FileNotFoundError`` catches it as
+    Python's own open() would raise, ``except RuleBaseError`` as every other unreadable file."""
+
+    def __init__(self, diagnostics: Iterable[Diagnostic], source: str | None = None) -> None:
+        super().__init__(diagnostics, source)
+        self.errno, self.strerror, self.filename = errno.ENOENT, "no such file", self.path
+
+
+class ExportError(FuzzyRulesError, ValueError):
+    """A rule base that the target format cannot express: a bad value for that format, as a
+    `RuleBaseError` is for this library."""
 
 
 class InputError(FuzzyRulesError, ValueError):

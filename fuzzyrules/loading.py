@@ -4,22 +4,44 @@ from __future__ import annotations
 
 import os
 import stat
+from importlib.resources.abc import Traversable
+from typing import IO
 
 from . import formats
-from .errors import Diagnostic, RuleBaseError
+from .errors import Diagnostic, RuleBaseError, RuleFileNotFoundError
 from .language.text import loads
 from .limits import MAX_SOURCE_CHARS
 from .rule_base import RuleBase
 
-__all__ = ["TooLarge", "dump", "load", "loads", "read_bounded", "read_text"]
+__all__ = ["Source", "TooLarge", "dump", "load", "loads", "read_bounded", "read_text"]
+
+Source = str | os.PathLike[str] | IO[str] | IO[bytes] | Traversable
+"""What `load` reads: a path, an open file (text or binary), or an `importlib.resources`
+file, so package data loads without a temporary copy."""
 
 
-def load(path: str | os.PathLike[str]) -> RuleBase:
+def load(source: Source) -> RuleBase:
     """Load a rule file, in the format its extension names (``.rules``, ``.fll``, ``.fcl``,
     ``.fis``; any other is rule text); `RuleBaseError` with the file's position on any
-    problem."""
-    name = os.fspath(path)
-    return formats.reads(read_text(name), name)
+    problem, `RuleFileNotFoundError` (a `FileNotFoundError` too) for a missing file. An open
+    file is named by its ``name`` (``<stdin>`` for standard input), else ``<stream>``."""
+    if isinstance(source, str | os.PathLike):
+        name = os.fspath(source)
+        return formats.reads(read_text(name), name)
+    if isinstance(source, Traversable):
+        name = str(source)
+        try:
+            data = source.read_bytes()
+        except FileNotFoundError:
+            raise _missing(name) from None
+        except OSError as exc:
+            raise _unreadable(name, exc.strerror or str(exc)) from None
+        return formats.reads(_bounded(data, name), name)
+    given = getattr(source, "name", None)
+    name = given if isinstance(given, str) else "<stream>"
+    content = source.read(MAX_SOURCE_CHARS + 1)  # the parser refuses more text (FR005)
+    text = content if isinstance(content, str) else _bounded(content, name)
+    return formats.reads(text, name)
 
 
 def dump(rule_base: RuleBase, path: str | os.PathLike[str]) -> None:
@@ -33,13 +55,26 @@ def read_text(path: str) -> str:
     try:
         data = read_bounded(path, MAX_SOURCE_CHARS)
     except FileNotFoundError:
-        raise _unreadable(path, "no such file") from None
+        raise _missing(path) from None
     except IsADirectoryError:
         raise _unreadable(path, "is a directory, not a rule file") from None
     except TooLarge as exc:
         raise _unreadable(path, f"file too large: {exc}") from None
     except OSError as exc:
         raise _unreadable(path, exc.strerror or str(exc)) from None
+    return decode(data, path)
+
+
+def _bounded(data: bytes, path: str) -> str:
+    if len(data) > MAX_SOURCE_CHARS:
+        raise _unreadable(path, f"file too large: more than {MAX_SOURCE_CHARS:,} bytes, the "
+                                f"limit is {MAX_SOURCE_CHARS:,}")
+    return decode(data, path)
+
+
+def decode(data: bytes, path: str) -> str:
+    """A rule file's bytes as text (a UTF-8 BOM dropped), or a `RuleBaseError` naming the
+    first byte that is not UTF-8 (FR004) or saying it is binary (FR000)."""
     if b"\0" in data:
         raise _unreadable(path, "binary file (contains NUL bytes), not rule text")
     try:
@@ -81,3 +116,7 @@ def read_bounded(path: str, limit: int) -> bytes:
 
 def _unreadable(path: str, why: str) -> RuleBaseError:
     return RuleBaseError([Diagnostic(path, 1, 1, 1, 1, "FR000", why)])
+
+
+def _missing(path: str) -> RuleFileNotFoundError:
+    return RuleFileNotFoundError([Diagnostic(path, 1, 1, 1, 1, "FR000", "no such file")])

@@ -20,7 +20,7 @@ import numpy as np
 from . import model as m
 from .engine.membership import FAMILIES, FloatArray
 from .model import InputVariable, Term, Universe
-from .rule_base import RuleBase
+from .rule_base import RuleBase, Variables
 
 __all__ = ["Surface", "TermPlot", "default_inputs", "surface", "term_plots", "write_plots"]
 
@@ -167,8 +167,8 @@ def _groups(members: tuple[str, ...], arrays: Mapping[str, Any]) -> list[list[st
 
 def _evaluate(rb: RuleBase, output: str, rows: FloatArray) -> FloatArray:
     """The output at each column of ``rows``; NaN where no rule fires and there is no default."""
-    outputs = tuple(dataclasses.replace(o, default=math.nan) if o.default is None else o
-                    for o in rb.outputs)
+    outputs = Variables(dataclasses.replace(o, default=math.nan) if o.default is None else o
+                        for o in rb.outputs)
     engine = dataclasses.replace(rb, outputs=outputs).compile()
     index = {v.name: i for i, v in enumerate(rb.inputs)}
     arrays = {a.name: a for a in rb.arrays}

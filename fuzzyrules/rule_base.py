@@ -7,23 +7,66 @@ imports, and nothing below this module imports it at run time.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
-from typing import TypeVar
+from typing import TYPE_CHECKING, SupportsIndex, TypeVar, overload
 
 from . import model as m
 from .engine.engine import Engine
-from .language.printer import dumps
+from .language.printer import dumps, format_rule
 
-__all__ = ["RuleBase"]
+__all__ = ["RuleBase", "Variables"]
+
+# `model` may import nothing above it, so the printer lends a rule its text here.
+m.Rule.__str__ = format_rule  # type: ignore[assignment,method-assign]
+
+_V = TypeVar("_V", bound=m.InputVariable | m.OutputVariable)
+
+
+class Variables(tuple[_V, ...]):
+    """A rule base's inputs or outputs: a tuple in declaration order, as iteration, ``len`` and
+    ``[0]`` always gave, that is also a read-only mapping by name: ``rb.inputs["service"]``,
+    ``"service" in rb.inputs``, ``keys()``, ``get()``."""
+
+    __slots__ = ()
+
+    @overload
+    def __getitem__(self, key: SupportsIndex) -> _V: ...
+
+    @overload
+    def __getitem__(self, key: slice) -> tuple[_V, ...]: ...
+
+    @overload
+    def __getitem__(self, key: str) -> _V: ...
+
+    def __getitem__(self, key: SupportsIndex | slice | str) -> _V | tuple[_V, ...]:
+        if isinstance(key, str):
+            found = self.get(key)
+            if found is None:
+                raise KeyError(key)
+            return found
+        return super().__getitem__(key)
+
+    def __contains__(self, key: object) -> bool:
+        if isinstance(key, str):
+            return self.get(key) is not None
+        return super().__contains__(key)
+
+    def get(self, name: str, default: _V | None = None) -> _V | None:
+        return next((v for v in self if v.name == name), default)
+
+    def keys(self) -> tuple[str, ...]:
+        return tuple(v.name for v in self)
 
 
 @dataclass(frozen=True)
 class RuleBase:
-    """A whole rule file, resolved and validated. Build it with `fuzzyrules.load`/`loads`."""
+    """A whole rule file, resolved and validated. Build it with `fuzzyrules.load`/`loads`,
+    or from `model` nodes (docs/library.md)."""
 
     name: str | None
-    inputs: tuple[m.InputVariable, ...]
-    outputs: tuple[m.OutputVariable, ...]
+    inputs: Variables[m.InputVariable]
+    outputs: Variables[m.OutputVariable]
     rules: tuple[m.Rule, ...]
     conjunction: str = "min"
     disjunction: str = "max"
@@ -35,6 +78,25 @@ class RuleBase:
     blocks: tuple[m.RuleBlock, ...] = ()
     path: str = field(default="<string>", compare=False)
     source: str | None = field(default=None, compare=False, repr=False)
+
+    if TYPE_CHECKING:  # the generated __init__, taking any iterables of variables
+        def __init__(self, name: str | None, inputs: Iterable[m.InputVariable],
+                     outputs: Iterable[m.OutputVariable], rules: tuple[m.Rule, ...],
+                     conjunction: str = "min", disjunction: str = "max",
+                     constants: tuple[m.Constant, ...] = (), term_sets: tuple[m.TermSet, ...] = (),
+                     arrays: tuple[m.InputArray, ...] = (), domain: tuple[m.Simplex, ...] = (),
+                     expectations: tuple[m.Claim, ...] = (), blocks: tuple[m.RuleBlock, ...] = (),
+                     path: str = "<string>", source: str | None = None) -> None: ...
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "inputs", Variables(self.inputs))
+        object.__setattr__(self, "outputs", Variables(self.outputs))
+
+    def __repr__(self) -> str:
+        """Short: the whole model would be pages of nested nodes (``str()`` is the text)."""
+        name = repr(self.name) if self.name else self.path
+        return (f"<RuleBase {name}: {_count(len(self.inputs), 'input')}, "
+                f"{_count(len(self.outputs), 'output')}, {_count(len(self.rules), 'rule')}>")
 
     def input(self, name: str) -> m.InputVariable:
         return _find(self.inputs, name, "input")
@@ -69,3 +131,7 @@ def _find(items: tuple[_Named, ...], name: str, kind: str) -> _Named:
         if item.name == name:
             return item
     raise KeyError(f"no {kind} named {name!r}")
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}{'' if n == 1 else 's'}"

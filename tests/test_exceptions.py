@@ -23,6 +23,8 @@ SAMPLES: dict[str, Callable[[type[BaseException]], BaseException]] = {
     "fuzzyrules.errors.RuleBaseError": lambda cls: cls(
         [Diagnostic("a.rules", 3, 5, 3, 7, "FR101", "unknown term 'tt'", hint="try 't'"),
          Diagnostic("a.rules", 4, 1, 4, 2, "FR102", "unknown input 'y'")], "source text"),
+    "fuzzyrules.errors.RuleFileNotFoundError": lambda cls: cls(
+        [Diagnostic("a.rules", 1, 1, 1, 1, "FR000", "no such file")]),
     "fuzzyrules.errors.InputError": lambda cls: cls("FR502", "unknown input 'x'"),
     "fuzzyrules.cli.common.FileError": lambda cls: cls("a.rules", "cannot write: read-only"),
     "fuzzyrules.language.arithmetic.ExprError": lambda cls: cls("FR204", "no value",

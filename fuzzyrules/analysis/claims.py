@@ -24,7 +24,7 @@ from ..engine.engine import Engine
 from ..engine.membership import FloatArray
 from ..language.arithmetic import FUNCTIONS
 from ..language.printer import format_expr
-from ..rule_base import RuleBase
+from ..rule_base import RuleBase, Variables
 from .coverage import point_text, simplex_groups, strongest_by_output
 
 __all__ = ["NEGATED", "Counterexample", "along", "coverage_counterexample", "input_range",
@@ -50,8 +50,8 @@ class Counterexample:
 def nan_engine(rb: RuleBase) -> Engine:
     """An engine whose outputs are NaN where no rule fires and the file gives no default:
     such a point fails every comparison instead of stopping the search with FR301."""
-    outputs = tuple(dataclasses.replace(o, default=math.nan) if o.default is None else o
-                    for o in rb.outputs)
+    outputs = Variables(dataclasses.replace(o, default=math.nan) if o.default is None else o
+                        for o in rb.outputs)
     return dataclasses.replace(rb, outputs=outputs).compile()
 
 

@@ -76,10 +76,11 @@ def _eval(args: argparse.Namespace) -> int:
         json.dump(document, out, indent=2, default=_json_number)
         out.write("\n")
         return EXIT_OK
+    if explanation is not None:
+        print(explanation, file=out)
+        return EXIT_OK
     for name, value in outputs.items():
         print(f"{name} = {value:.10g}", file=out)
-    if explanation is not None:
-        print(_explanation_text(explanation), file=out)
     return EXIT_OK
 
 
@@ -89,19 +90,6 @@ def _json_number(value: Any) -> Any:
     if isinstance(value, np.generic):
         return value.item()
     raise TypeError(f"cannot serialise {type(value).__name__}")
-
-
-def _explanation_text(explanation: Explanation) -> str:
-    lines = ["", "rule activations (strength = weight x degree), strongest first:"]
-    fired = explanation.fired(0.0)
-    for activation in fired:
-        rule = activation.rule
-        values = ", ".join(f"{k} = {v:.6g}" for k, v in activation.consequents.items())
-        lines.append(f"  {rule.span}: {rule.label:<10} {activation.strength:10.6g}   {values}")
-    silent = len(explanation.rules) - len(fired)
-    if silent:
-        lines.append(f"  ({silent} rule{'s' if silent > 1 else ''} did not fire)")
-    return "\n".join(lines)
 
 
 def _explanation_json(explanation: Explanation) -> list[dict[str, Any]]:

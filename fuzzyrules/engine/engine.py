@@ -19,8 +19,8 @@ import numpy.typing as npt
 
 from ..errors import InputError
 from ..language.arithmetic import did_you_mean
-from ..model import Rule
 from .consequents import Consequents, OutputPlan
+from .explanation import Explanation, RuleActivation, proposition_degrees
 from .membership import FloatArray
 from .strengths import GeneralLayer, Layer, choose_layer
 
@@ -88,6 +88,11 @@ class Engine:
     def layer(self) -> str:
         """Which strength layer was compiled: ``"gaussian-product"`` or ``"general"``."""
         return self._layer.name
+
+    def __reduce__(self) -> tuple[type[Engine], tuple[RuleBase]]:
+        # pickle and deepcopy rebuild from the rule base: the compiled layers hold kernels
+        # and closures, and compiling again gives the same engine
+        return type(self), (self.rule_base,)
 
     def __repr__(self) -> str:
         name = self.rule_base.name or self.rule_base.path
@@ -277,34 +282,10 @@ class Engine:
             values = self._consequents.values(rule, block, final, self.rule_base)
             consequents = {k: _shaped(z, shape) for k, z in values.items()}
             activations.append(RuleActivation(rule, _shaped(degrees[r] * rule.weight, shape),
-                                              consequents))
+                                              consequents, proposition_degrees(
+                                                  self.rule_base, rule, block, shape)))
         named = {name: _shaped(block[i], shape) for i, name in enumerate(self._scalars)}
         return Explanation(named, outputs, tuple(activations))
-
-
-@dataclass(frozen=True)
-class RuleActivation:
-    rule: Rule
-    strength: Any
-    consequents: dict[str, Any]
-
-    @property
-    def span(self) -> Any:
-        return self.rule.span
-
-
-@dataclass(frozen=True)
-class Explanation:
-    """What `Engine.explain` returns: the (clipped) inputs, the outputs, every rule's part."""
-
-    inputs: dict[str, Any]
-    outputs: dict[str, Any]
-    rules: tuple[RuleActivation, ...]
-
-    def fired(self, threshold: float = 0.0) -> list[RuleActivation]:
-        """Rules whose strength exceeds ``threshold`` (scalar evaluations), strongest first."""
-        chosen = [a for a in self.rules if float(np.max(a.strength)) > threshold]
-        return sorted(chosen, key=lambda a: -float(np.max(a.strength)))
 
 
 def _names(names: Any) -> str:

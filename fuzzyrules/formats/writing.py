@@ -6,15 +6,11 @@ import math
 from collections.abc import Iterable
 
 from .. import model as m
-from ..errors import FuzzyRulesError
+from ..errors import ExportError
 from ..rule_base import RuleBase
 from .names import Names
 
 __all__ = ["ExportError", "consequent_values", "foreign_names", "output_range"]
-
-
-class ExportError(FuzzyRulesError):
-    """A rule base that the target format cannot express."""
 
 
 def foreign_names(names: Iterable[str], reserved: frozenset[str], *,
