@@ -16,14 +16,15 @@ from typing import TextIO
 
 from .. import __version__
 from ..errors import FuzzyRulesError, InputError, RuleBaseError
-from . import check, convert, evaluate, fmt, lint, plot
+from . import check, completion, convert, evaluate, fmt, lint, plot
 from .common import EXIT_FAILED, EXIT_USAGE, FileError, UsageError
+from .sources import STDIN
 
 __all__ = ["main", "run"]
 
 EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE, what a shell reports for a writer whose reader left
 
-SUBCOMMANDS = (evaluate, lint, convert, check, fmt, plot)
+SUBCOMMANDS = (evaluate, lint, convert, check, fmt, plot, completion)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -54,6 +55,7 @@ def main(argv: Sequence[str] | None = None, *, stdout: TextIO | None = None,
         return EXIT_FAILED
     except InputError as exc:
         where = getattr(args, "path", None)
+        where = STDIN if where == "-" else where
         print(f"{where}: error: {exc}" if where else f"error: {exc}", file=err)
         return EXIT_FAILED
     except FuzzyRulesError as exc:

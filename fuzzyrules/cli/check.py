@@ -16,9 +16,9 @@ from ..analysis.coverage import DEFAULT_SAMPLES, DEFAULT_THRESHOLD, Coverage, co
 from ..analysis.expectations import check_expectations, expected_coverage
 from ..errors import Diagnostic, RuleBaseError, render
 from ..lint.linter import LintOptions, lint_text, rule_files
-from ..loading import read_text
 from ..rule_base import RuleBase
 from .common import EXIT_FAILED, EXIT_OK, check_coverage_options
+from .sources import read_source
 
 __all__ = ["register"]
 
@@ -31,8 +31,8 @@ def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> N
                     "'expect coverage >= t', else the threshold; '# noqa: FR310' on an "
                     "output's line exempts it.")
     ck.add_argument("paths", metavar="PATH", nargs="+",
-                    help="rule file (.rules, .fll, .fcl or .fis), or folder searched for *.rules "
-                         "files")
+                    help="rule file (.rules, .fll, .fcl or .fis), folder searched for *.rules "
+                         "files, or '-' for stdin")
     ck.add_argument("-q", "--quiet", action="store_true",
                     help="print only what fails (and the summary when something does)")
     ck.add_argument("--coverage-threshold", metavar="T", type=float, default=DEFAULT_THRESHOLD,
@@ -87,7 +87,7 @@ def _check_file(path: str, args: argparse.Namespace) -> list[_Result]:
     """The results of one file, by position; a file that does not load is one failure."""
     source: str | None = None
     try:
-        source = read_text(path)
+        path, source = read_source(path)
         rb = formats.reads(source, path)
     except RuleBaseError as exc:
         d = exc.primary

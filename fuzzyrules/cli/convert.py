@@ -12,9 +12,9 @@ from pathlib import Path
 
 from .. import formats
 from ..formats import fcl
-from ..loading import load
 from .atomic import write_atomically
 from .common import EXIT_OK, UsageError
+from .sources import load_source
 
 __all__ = ["register"]
 
@@ -26,7 +26,7 @@ def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> N
         "convert", help="convert a rule base between .rules, .fll, .fcl and .fis",
         description=f"Read IN and write OUT, each in the format its extension names: {_NAMES}. "
                     "What a format cannot express is refused (exit 1); docs/interop.md lists it.")
-    cv.add_argument("source", metavar="IN", help="rule base to read")
+    cv.add_argument("source", metavar="IN", help="rule base to read, or '-' for stdin (rule text)")
     cv.add_argument("target", metavar="OUT", help="file to write, or '-' for stdout (with --to)")
     cv.add_argument("--to", choices=[ext[1:] for ext in formats.FORMATS],
                     help="format of OUT, whatever its extension")
@@ -43,7 +43,7 @@ def _convert(args: argparse.Namespace) -> int:
         raise UsageError(f"cannot tell the format of '{args.target}': name it with one of "
                          f"{', '.join(formats.FORMATS)}, or give --to")
     _check_target(args.source, args.target, args.force)
-    rule_base = load(args.source)
+    rule_base = load_source(args.source)
     try:
         text = fcl.dumps(rule_base, extensions=not args.no_extensions) \
             if extension == ".fcl" else formats.dumps(rule_base, extension)

@@ -15,8 +15,10 @@ import numpy as np
 
 from ..engine.engine import Engine, Explanation
 from ..errors import InputError
-from ..loading import TooLarge, load, read_bounded
+from ..loading import TooLarge, read_bounded
 from .common import EXIT_OK, UsageError
+from .inputs import gather
+from .sources import load_source
 
 __all__ = ["register"]
 
@@ -30,14 +32,18 @@ def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> N
         "eval", help="evaluate a rule file at one point or at every row of a CSV file",
         description="Evaluate PATH at the inputs given as name=value pairs, or at every row "
                     "of a CSV file (pairs then fix inputs the file lacks).")
-    ev.add_argument("path", metavar="PATH", help="rule file")
-    ev.add_argument("assignments", metavar="NAME=VALUE", nargs="*", help="input values")
+    ev.add_argument("path", metavar="PATH", help="rule file, or '-' for stdin (rule text)")
+    ev.add_argument("assignments", metavar="NAME=VALUE", nargs="*",
+                    help="input values; an array's elements as 'cell[0,1]=1', all of them "
+                         "as 'cell[*]=0'")
     ev.add_argument("--explain", action="store_true",
                     help="show each rule's activation and where the rule is")
-    ev.add_argument("--format", choices=("text", "json"), default="text")
+    ev.add_argument("--format", choices=("text", "json"), default="text",
+                    help="json: one document; with --csv, one JSON line per row")
     ev.add_argument("--csv", metavar="FILE",
-                    help="CSV with a header of input names ('-' reads stdin); writes the rows "
-                         "to stdout with the outputs appended")
+                    help="CSV with a header of input names, array elements as 'cell[0,1]' "
+                         "('-' reads stdin); writes the rows to stdout with the outputs "
+                         "appended")
     ev.set_defaults(handler=_eval)
 
 
@@ -63,11 +69,14 @@ def _assignments(pairs: Sequence[str]) -> dict[str, float]:
 
 def _eval(args: argparse.Namespace) -> int:
     fixed = _assignments(args.assignments)
-    engine = load(args.path).compile()
+    if args.csv == "-" and args.path == "-":
+        raise UsageError("the rule file and the CSV cannot both be stdin ('-')")
+    engine = load_source(args.path).compile()
     if args.csv is not None:
         return _eval_csv(engine, fixed, args)
-    outputs = engine.evaluate(**fixed)
-    explanation = engine.explain(**fixed) if args.explain else None
+    inputs = gather(engine, fixed)
+    outputs = engine.evaluate(**inputs)
+    explanation = engine.explain(**inputs) if args.explain else None
     out: TextIO = args.stdout
     if args.format == "json":
         document: dict[str, Any] = {"inputs": fixed, "outputs": outputs}
@@ -105,25 +114,41 @@ def _eval_csv(engine: Engine, fixed: dict[str, float], args: argparse.Namespace)
     if not rows:
         raise InputError("FR508", f"{args.csv}: empty CSV file; expected a header of inputs")
     header = [h.strip() for h in rows[0]]
+    split = next((h for h in header if h.count("[") != h.count("]")), None)
+    if split is not None:
+        raise InputError("FR508", f"{args.csv}:1: column '{split}' is half an array element: "
+                         "quote a name with commas, \"cell[0,1]\"")
     columns: dict[str, Any] = dict(fixed)
-    for name in engine.inputs:
-        if name in header and name not in fixed:
-            j = header.index(name)
+    for j, name in enumerate(header):
+        if name not in fixed and _is_input(engine, name):
             columns[name] = np.array([_cell(r, j, name, n, args.csv)
                                       for n, r in enumerate(rows[1:], start=2)])
-    missing = [n for n in engine.inputs if n not in columns]
+    batch = (len(rows) - 1,)
+    inputs = gather(engine, columns, batch)
+    missing = [n for n in engine.inputs if n not in inputs]
     if missing:
         raise InputError("FR501", f"{args.csv}: no column or NAME=VALUE for input"
                          f"{'s' if len(missing) > 1 else ''} {', '.join(map(repr, missing))}")
-    if not any(isinstance(v, np.ndarray) for v in columns.values()):
-        columns[engine.inputs[0]] = np.full(len(rows) - 1,
-                                                 columns[engine.inputs[0]])
-    outputs = engine.evaluate(**columns)
+    plain = {n: np.broadcast_to(v, batch) for n, v in inputs.items()
+             if not engine.input_shapes.get(n)}
+    outputs = engine.evaluate(**{**inputs, **plain})
+    if args.format == "json":
+        for k, row in enumerate(rows[1:]):
+            json.dump({"row": dict(zip(rows[0], row, strict=False)),
+                       "outputs": {o: float(outputs[o][k]) for o in engine.outputs}},
+                      args.stdout, allow_nan=True)
+            args.stdout.write("\n")
+        return EXIT_OK
     writer = csv.writer(args.stdout, lineterminator="\n")
     writer.writerow([*rows[0], *engine.outputs])
     for k, row in enumerate(rows[1:]):
         writer.writerow([*row, *(f"{outputs[o][k]:.17g}" for o in engine.outputs)])
     return EXIT_OK
+
+
+def _is_input(engine: Engine, column: str) -> bool:
+    """Whether a CSV column names an input or an element of an input array (``cell[0,1]``)."""
+    return column in engine.input_shapes or column.partition("[")[0] in engine.input_shapes
 
 
 def _rows(text: str, path: str) -> list[list[str]]:

@@ -19,9 +19,10 @@ from .. import __version__
 from ..analysis.coverage import DEFAULT_SAMPLES, DEFAULT_THRESHOLD
 from ..codes import CODES
 from ..errors import Diagnostic, Severity, render
-from ..lint.linter import LintOptions, Report, code_severity, lint_paths, rule_files
+from ..lint.linter import LintOptions, Report, code_severity, lint_file, lint_text, rule_files
 from ..lint.registry import CHECKS
 from .common import EXIT_FAILED, EXIT_OK, UsageError, check_coverage_options
+from .sources import STDIN, read_source
 
 __all__ = ["register"]
 
@@ -36,8 +37,8 @@ def register(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> N
                     "subsumed rules, coverage gaps and poorly covering terms. Codes are listed "
                     "in docs/lint-codes.md; '# noqa: CODE' on a line suppresses them there.")
     lint.add_argument("paths", metavar="PATH", nargs="+",
-                      help="rule file (.rules, .fll, .fcl or .fis), or folder searched for "
-                           "*.rules files")
+                      help="rule file (.rules, .fll, .fcl or .fis), folder searched for "
+                           "*.rules files, or '-' for stdin")
     lint.add_argument("--format", choices=("text", "json", "sarif"), default="text")
     lint.add_argument("--select", metavar="CODES", action="append", default=[],
                       help="report only these codes or prefixes, comma-separated (FR3 = FR3xx)")
@@ -80,7 +81,7 @@ def _lint(args: argparse.Namespace) -> int:
     if not files:
         print("fuzzyrules lint: no *.rules files found", file=args.stderr)
         return EXIT_OK
-    reports = lint_paths(files, options)
+    reports = [_report(path, options) for path in files]
     found = [d for r in reports for d in r.diagnostics]
     if args.format == "json":
         json.dump(_json(reports), args.stdout, indent=2)
@@ -97,6 +98,13 @@ def _lint(args: argparse.Namespace) -> int:
             print(f"Found {_count(len(found), 'problem')} in {flagged} of "
                   f"{_count(len(reports), 'file')}.", file=args.stderr)
     return EXIT_FAILED if found else EXIT_OK
+
+
+def _report(path: str, options: LintOptions) -> Report:
+    if path != "-":
+        return lint_file(path, options)
+    _, text = read_source(path)
+    return Report(STDIN, text, tuple(lint_text(text, STDIN, options)))
 
 
 def _count(n: int, noun: str) -> str:
