@@ -1,4 +1,5 @@
-"""Canonical formatting of rule text that keeps every comment: `format_text`.
+"""Canonical formatting of rule text that keeps every comment (and CR LF line ends):
+`format_text`.
 
 Each statement of the syntax tree is printed as `fmt.dumps` prints a rule base: four-space block
 lines, table rows aligned in columns, ``\\``-continued lines joined, the fewest parentheses.
@@ -42,7 +43,14 @@ def format_text(text: str, path: str = "<string>") -> str:
     pieces = [p for s in doc.statements for p in _pieces(s, lines)]
     formatted = _layout(pieces, doc.comments, lines)
     _verify(doc, formatted, path)
-    return formatted
+    return formatted.replace("\n", "\r\n") if _crlf(text) else formatted
+
+
+def _crlf(text: str) -> bool:
+    """Whether the file's lines end in CR LF (its first line break says): the formatter keeps a
+    Windows file's line endings, so a reformat is not a change of every line."""
+    first = text.find("\n")
+    return first > 0 and text[first - 1] == "\r"
 
 
 # --- layout ------------------------------------------------------------------------------

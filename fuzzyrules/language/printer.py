@@ -50,7 +50,10 @@ def format_expr(e: m.Expr, parent: int = 0, right: bool = False) -> str:
     if isinstance(e, m.Keyword):
         return f"{format_expr(e.target)}={format_expr(e.value)}"
     if isinstance(e, m.Unary):
-        text = f"{e.op}{format_expr(e.operand, _UNARY)}"
+        operand = format_expr(e.operand, _UNARY)
+        if operand.startswith(("-", "+")):  # -(-1), never --1, which reads as a typo
+            operand = f"({operand})"
+        text = f"{e.op}{operand}"
         return f"({text})" if parent > _UNARY else text
     level = _PRECEDENCE[e.op]
     if e.op == "^":  # right-associative: a ^ b ^ c = a ^ (b ^ c)
@@ -68,10 +71,20 @@ def format_antecedent(a: m.Antecedent, parent: int = 0) -> str:
                     if a.indices else a.variable.replace(",", ", "))
         return " ".join([variable, "is", *a.hedges, a.term])
     if isinstance(a, m.Not):
-        return f"not {format_antecedent(a.operand, 3)}"
+        inner = format_antecedent(a.operand, 3)
+        return f"not ({inner})" if _parenthesised(a) else f"not {inner}"
     level, word = (1, " or ") if isinstance(a, m.Or) else (2, " and ")
     text = word.join(format_antecedent(o, level + 1) for o in a.operands)
     return f"({text})" if level < parent else text
+
+
+def _parenthesised(a: m.Not) -> bool:
+    """Whether ``not (x is dry)`` was written with its parentheses (the negation ends after
+    its proposition): they help reading, since bare ``not x is dry`` looks as if ``not``
+    belonged to the name, so they are kept; built nodes have no positions, and none."""
+    operand = a.operand
+    return isinstance(operand, m.Proposition) and \
+        (a.span.end_line, a.span.end_column) > (operand.span.end_line, operand.span.end_column)
 
 
 def _linear(value: m.Linear) -> str:

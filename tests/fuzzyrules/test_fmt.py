@@ -94,9 +94,10 @@ def test_noqa_comments_stay_on_the_line_they_suppress() -> None:
     assert [d.code for d in lint_text(CANONICAL)] == found
 
 
-def test_windows_line_ends_and_a_missing_final_newline() -> None:
+def test_windows_line_ends_are_kept_and_a_missing_final_newline_added() -> None:
     text = "const A = 1  # one\r\n\r\n\r\nconst B = 2"
-    assert format_text(text) == "const A = 1  # one\n\nconst B = 2\n"
+    assert format_text(text) == "const A = 1  # one\r\n\r\nconst B = 2\r\n"
+    assert format_text("const A = 1\r\n") == "const A = 1\r\n"  # nothing to rewrite
     assert format_text("") == "" and format_text("# only\n\n\n# comments") == \
         "# only\n\n# comments\n"
 
@@ -199,3 +200,13 @@ def test_an_input_without_terms_keeps_its_form() -> None:
     text = ("input x on [0, 1]:\n    t = ramp(0, 1)\ninput gain on [0, 10]  # no terms\n"
             "output y : weighted_sum\nif x is t then y = 2 * gain\n")
     assert format_text(text) == text
+
+
+def test_written_parentheses_after_not_are_kept_and_no_double_minus_is_printed() -> None:
+    head = "input h on [0, 10]:\n    dry = triangle(0, 0, 5)\noutput y : weighted_average\n"
+    kept = head + "if not (h is dry) then y = -(-1)\n"
+    assert format_text(kept) == kept
+    bare = head + "if not h is dry then y = 1\n"
+    assert format_text(bare) == bare
+    assert format_text(head + "if not ((h is dry)) then y = - -1\n").endswith(
+        "if not (h is dry) then y = -(-1)\n")
