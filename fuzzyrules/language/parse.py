@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import re
 from collections.abc import Iterable
 from typing import Any
 
@@ -123,6 +124,9 @@ def _syntax_diagnostic(exc: UnexpectedInput, text: str, path: str) -> Diagnostic
                           f"unexpected character {shown}")
     if isinstance(exc, UnexpectedToken):
         token = exc.token
+        likely = _missing_then(exc, text, path) or _missing_colon(exc, text, path)
+        if likely is not None:
+            return likely
         # `accepts` is every token the parser state allows once pending reductions are made;
         # `expected` is only what it could shift right now.
         expected = _expected_words(exc.accepts or exc.expected)
@@ -143,6 +147,52 @@ def _syntax_diagnostic(exc: UnexpectedInput, text: str, path: str) -> Diagnostic
                           f"expected {_expected_words(exc.expected)}, found end of file")
     line, col = max(getattr(exc, "line", 1), 1), max(getattr(exc, "column", 1), 1)
     return Diagnostic(path, line, col, line, col + 1, "FR001", "invalid syntax")
+
+
+# A consequent's output and its `=` or `is`, after a term (so not the `if x is` that opens).
+_CONSEQUENT = re.compile(r"(?<=\w)\s+([A-Za-z_]\w*)\s*(?:=|\bis\b)")
+_BLOCK_HEAD = re.compile(r"\s*(?:input|output|terms)\b")
+_TERM_LINE = re.compile(r"\s+[A-Za-z_]\w*\s*=")
+
+
+def _missing_then(exc: UnexpectedToken, text: str, path: str) -> Diagnostic | None:
+    """``if food is poor tip = 5``: the parser reads ``poor tip`` as a hedge and a term and
+    stops at ``=``; the word to point at is the output, where ``then`` belongs."""
+    token = exc.token
+    if "THEN" not in (exc.accepts or exc.expected) or token.type not in ("EQUAL", "_NL") \
+            or not token.line:
+        return None
+    line = text.split("\n")[token.line - 1][:token.column if token.type == "EQUAL" else None]
+    found = list(_CONSEQUENT.finditer(line))
+    if len(found) < 2 and token.type == "_NL":  # the only `x is` is the one after `if`
+        return None
+    if not found:
+        return None
+    start, end = found[-1].span(1)
+    return Diagnostic(path, token.line, start + 1, token.line, end + 1, "FR001",
+                      f"expected 'then' before '{found[-1][1]}'")
+
+
+def _missing_colon(exc: UnexpectedToken, text: str, path: str) -> Diagnostic | None:
+    """``input x on [0, 10]`` then indented terms: the declaration was complete without a
+    ``:``, so the parser stops at the first term; the missing ``:`` is on the line above."""
+    token = exc.token
+    if token.type != "NAME" or not token.line or token.line < 2:
+        return None
+    lines = text.split("\n")
+    if not _TERM_LINE.match(lines[token.line - 1]):
+        return None
+    above = next((n for n in range(token.line - 1, 0, -1)
+                  if lines[n - 1].split("#", 1)[0].strip()), None)
+    if above is None:
+        return None
+    code = lines[above - 1].split("#", 1)[0].rstrip()
+    if not _BLOCK_HEAD.match(code) or code.endswith(":"):
+        return None
+    end = len(code) + 1
+    return Diagnostic(path, above, end, above, end + 1, "FR001",
+                      "expected ':' at the end of the line, to begin the terms indented "
+                      "below it")
 
 
 # --- tree building -----------------------------------------------------------------------

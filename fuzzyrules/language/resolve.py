@@ -51,6 +51,7 @@ class _Builder:
         self.domain: list[m.Simplex] = []
         self.outputs: dict[str, m.OutputVariable] = {}
         self.declared: dict[str, tuple[str, Span]] = {}
+        self.invalid_terms: set[str] = set()  # defined, but reported: uses are not unknown
         self.settings: dict[str, t.SettingDecl] = {}
         self.system: t.SystemDecl | None = None
 
@@ -185,7 +186,7 @@ class _Builder:
                                      f"in {owner} (first defined at line {first})")
                 terms[d.name.name] = self.term(d)
             except Failed:
-                pass
+                self.invalid_terms.add(d.name.name)
         return tuple(terms.values())
 
     def term(self, d: t.TermDef) -> m.Term:

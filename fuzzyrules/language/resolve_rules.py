@@ -32,6 +32,7 @@ class _Declarations(Protocol):
     outputs: dict[str, m.OutputVariable]
     arrays: dict[str, m.InputArray]
     declared: dict[str, tuple[str, Span]]
+    invalid_terms: set[str]
 
     @property
     def constant_values(self) -> dict[str, float]: ...
@@ -109,6 +110,8 @@ class RuleStatements:
                 raise self.owner.error(span, "FR107", f"unknown hedge '{hedge}'"
                                        f"{did_you_mean(hedge, known)}")
         if variable.term(p.term) is None and p.term != m.ANY:
+            if p.term in self.owner.invalid_terms:  # its definition's error says enough
+                raise Failed
             names = [x.name for x in variable.terms]
             raise self.owner.error(p.term_span, "FR101", f"unknown term '{p.term}' of input "
                                    f"'{name}'{did_you_mean(p.term, names)}")
@@ -135,6 +138,8 @@ class RuleStatements:
                                        f"{did_you_mean(hedge.name, HEDGES)}")
         if c.term is not None:
             term = output.term(c.term.name)
+            if term is None and c.term.name in self.owner.invalid_terms:
+                raise Failed
             if term is None:
                 names = [x.name for x in output.terms]
                 raise self.owner.error(c.term.span, "FR101", f"unknown term '{c.term.name}' "

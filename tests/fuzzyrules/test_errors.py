@@ -20,8 +20,14 @@ SET = "input x on [0, 1]:\n    t = triangle(0, 0.5, 1)\n"
 
 CASES = [
     # syntax (FR0xx): expected tokens in words, never lark's names or -1 positions
+    # a missing `then` is said at the output, where it belongs, not at the `=` after it
     (BASE + "rule 1: if obstacle is big reward = 1\n",
-     "6:35: FR001 expected 'and', 'not', 'or', 'then' or a name, found '='"),
+     "6:28: FR001 expected 'then' before 'reward'"),
+    (BASE + "if obstacle is very big reward is zero\n",
+     "6:25: FR001 expected 'then' before 'reward'"),
+    # a missing `:` is said on the declaration's line, not at the first term below it
+    ("input x on [0, 1]  # x\n\n    t = triangle(0, 0.5, 1)\n",
+     "1:18: FR001 expected ':' at the end of the line, to begin the terms indented below it"),
     (BASE + "rule 1: if obstacle = big then reward = 1\n",
      "6:21: FR001 expected '[' or 'is', found '='"),
     (BASE + "rule 1: if obstacle is", "6:23: FR001 expected 'not' or a name, found end of line"),
@@ -169,3 +175,12 @@ def test_deep_nesting_and_huge_text_are_refused() -> None:
         fuzzyrules.loads(deep)
     with pytest.raises(RuleBaseError, match="FR005 file too large"):
         fuzzyrules.loads("#" * 2_000_001)
+
+
+def test_an_invalid_term_is_reported_once_not_again_at_each_use() -> None:
+    text = ("input x on [0, 10]:\n    low = triangle(5, 2, 8)\noutput y : weighted_average\n"
+            "if x is low then y = 1\nif x is not low then y = 2\n")
+    with pytest.raises(RuleBaseError) as caught:
+        fuzzyrules.loads(text, path="t.rules")
+    assert [str(d) for d in caught.value.diagnostics] == [
+        "t.rules:2:5: FR202 invalid triangle() for term 'low': a must not exceed b: found 5 > 2"]
