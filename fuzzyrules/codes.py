@@ -70,6 +70,7 @@ CODES: dict[str, Code] = {
         ("FR125", "empty-rule-base", "a rule base with no rules (or no outputs): it computes "
                                      "nothing"),
         ("FR130", "duplicate-rule-id", "two rules with the same id"),
+        ("FR131", "unknown-noqa-code", "a `# noqa:` comment naming a code that does not exist"),
         ("FR310", "coverage-gap", "points of the domain where no rule for an output fires enough"),
         ("FR311", "not-epsilon-complete", "a stretch of a universe where no term reaches epsilon"),
         ("FR312", "indistinguishable-terms", "two terms of a set that nearly coincide"),

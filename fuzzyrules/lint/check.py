@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import functools
 import inspect
+import re
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
@@ -21,6 +22,19 @@ from ..rule_base import RuleBase
 
 __all__ = ["Check", "Finding", "LintContext", "LintOptions", "check"]
 
+
+# flake8's form: a bare ``noqa``, or ``noqa:`` and codes; text after the codes is free.
+_NOQA = re.compile(r"#\s*(?i:noqa)\b(?::\s*(?P<codes>[A-Z]+[0-9]+\b(?:[\s,]+[A-Z]+[0-9]+\b)*))?")
+
+
+def noqa_codes(comment: str) -> tuple[str, ...] | None:
+    """The code prefixes a comment's ``noqa`` names: () for a bare ``noqa`` (every code),
+    None when the comment has no ``noqa``."""
+    match = _NOQA.search(comment)
+    if not match:
+        return None
+    codes = match.group("codes")
+    return tuple(re.split(r"[\s,]+", codes)) if codes else ()
 
 @dataclass(frozen=True)
 class LintOptions:

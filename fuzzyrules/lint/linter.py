@@ -9,7 +9,6 @@ and ignore codes by prefix.
 from __future__ import annotations
 
 import os
-import re
 from collections.abc import Iterable
 from dataclasses import dataclass
 
@@ -21,14 +20,12 @@ from ..language.parse import parse
 from ..language.resolve import build
 from ..loading import read_text
 from ..rule_base import RuleBase
-from .check import LintContext, LintOptions
+from .check import LintContext, LintOptions, noqa_codes
 from .registry import CHECKS
 
 __all__ = ["LintOptions", "Report", "code_severity", "lint_file", "lint_paths", "lint_text",
            "rule_files", "suppressed"]
 
-# flake8's form: a bare ``noqa``, or ``noqa:`` and codes; text after the codes is free.
-_NOQA = re.compile(r"#\s*(?i:noqa)\b(?::\s*(?P<codes>[A-Z]+[0-9]+\b(?:[\s,]+[A-Z]+[0-9]+\b)*))?")
 
 
 @dataclass(frozen=True)
@@ -121,19 +118,18 @@ def suppressed(doc: t.Document, line: int, code: str) -> bool:
     return _suppressed(Diagnostic(doc.path, line, 1, line, 2, code, ""), _noqa(doc))
 
 
-def _noqa(doc: t.Document) -> dict[int, tuple[str, ...] | None]:
-    """Line -> the code prefixes its ``noqa`` comment suppresses (None: every code)."""
-    found: dict[int, tuple[str, ...] | None] = {}
+def _noqa(doc: t.Document) -> dict[int, tuple[str, ...]]:
+    """Line -> the code prefixes its ``noqa`` comment suppresses ((): every code)."""
+    found: dict[int, tuple[str, ...]] = {}
     for comment in doc.comments:
-        match = _NOQA.search(comment.text)
-        if match:
-            codes = match.group("codes")
-            found[comment.line] = tuple(re.split(r"[\s,]+", codes)) if codes else None
+        codes = noqa_codes(comment.text)
+        if codes is not None:
+            found[comment.line] = codes
     return found
 
 
-def _suppressed(d: Diagnostic, noqa: dict[int, tuple[str, ...] | None]) -> bool:
+def _suppressed(d: Diagnostic, noqa: dict[int, tuple[str, ...]]) -> bool:
     if d.line not in noqa:
         return False
     codes = noqa[d.line]
-    return codes is None or d.code.startswith(codes)
+    return not codes or d.code.startswith(codes)

@@ -18,6 +18,7 @@ ALL: tuple[Check, ...] = (
     usage.output_never_assigned,
     usage.empty_rule_base,
     usage.duplicate_rule_id,
+    usage.unknown_noqa_code,
     redundancy.duplicate_rule,
     redundancy.conflicting_rules,
     redundancy.subsumed_rule,

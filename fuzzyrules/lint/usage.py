@@ -7,11 +7,12 @@ from collections.abc import Iterator
 from typing import Any
 
 from .. import model as m
+from ..codes import CODES
 from ..errors import Severity, Span
 from ..language import tree as t
 from ..language.printer import format_number
 from ..rule_base import RuleBase
-from .check import Finding, LintContext, check
+from .check import Finding, LintContext, check, noqa_codes
 
 __all__ = ["duplicate_rule_id", "output_never_assigned", "unused_constant", "unused_input",
            "unused_term", "unused_term_set"]
@@ -234,3 +235,20 @@ def duplicate_rule_id(ctx: LintContext) -> Iterator[Finding]:
             reported.add(span)
             yield Finding(span, f"duplicate rule id '{rule.id}': first used at line "
                           f"{first[rule.id].span.line}")
+
+
+@check("FR131", "unknown-noqa-code", severity=Severity.WARNING)
+def unknown_noqa_code(ctx: LintContext) -> Iterator[Finding]:
+    """A ``# noqa:`` comment naming a code that is neither a code nor the start of one.
+
+    It suppresses nothing, so the finding it was meant for is still reported, or was never
+    there: a misspelt code (``FR13`` for ``FR130`` is a prefix and fine; ``FR999`` is not).
+    Write an existing code (docs/lint-codes.md lists them), or delete the comment.
+    """
+    for comment in ctx.doc.comments:
+        for code in noqa_codes(comment.text) or ():
+            if not any(known.startswith(code) for known in CODES):
+                start = comment.column + comment.text.index(code)
+                span = Span(ctx.rb.path, comment.line, start, comment.line, start + len(code))
+                yield Finding(span, f"'# noqa: {code}' names no code, so it suppresses "
+                              f"nothing (docs/lint-codes.md lists the codes)")
