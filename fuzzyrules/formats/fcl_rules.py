@@ -107,15 +107,13 @@ class Condition:
         rule_id = label.text if label.text.replace(".", "", 1).isdigit() or \
             label.text.isidentifier() else None
         weights = [w for _, w in conclusions]
-        if all(w is None for w in weights[:-1]):
+        outputs = [a.output for a, _ in conclusions]
+        if all(w is None for w in weights[:-1]) and len(set(outputs)) == len(outputs):
             weight = weights[-1] if weights[-1] is not None else 1.0
             return [m.Rule(antecedent, tuple(a for a, _ in conclusions), weight, rule_id,
                            span=span, block=block)]
-        groups: dict[float, list[m.Assignment]] = {}
-        for a, w in conclusions:
-            groups.setdefault(1.0 if w is None else w, []).append(a)
         return [m.Rule(antecedent, tuple(group), w, rule_id, span=span, block=block)
-                for w, group in groups.items()]
+                for w, group in _split(conclusions)]
 
     def disjunction(self) -> m.Antecedent:
         return self.chain("or", self.conjunction, m.Or)
@@ -193,13 +191,14 @@ class Condition:
                              self.reader.span(term), tuple(self.reader.span(h) for h in hedges))
 
     def conclusions(self) -> list[tuple[m.Assignment, float | None]]:
+        """FuzzyLite hedges the rule's activation in place, so a conclusion's hedges also act
+        on every conclusion after it (as the FLL reader does)."""
         found: list[tuple[m.Assignment, float | None]] = []
+        carried: tuple[str, ...] = ()
         while True:
             output = self.at.name("an output")
-            assignment = self.conclusion(output)
-            if any(a.output == assignment.output for a, _ in found):
-                raise self.reader.fail(output, "FR110", f"output '{output.text}' is assigned "
-                                       "twice in this rule")
+            assignment = self.conclusion(output, carried)
+            carried = assignment.hedges
             weight = self.weight() if self.at.optional("with") else None
             found.append((assignment, weight))
             if not (self.at.optional(",") or self.at.optional("and")):
@@ -213,7 +212,7 @@ class Condition:
                                    f"{weight:g}")
         return weight
 
-    def conclusion(self, output: Token) -> m.Assignment:
+    def conclusion(self, output: Token, carried: tuple[str, ...]) -> m.Assignment:
         known = self.words.outputs.get(output.text)
         if known is None:
             hint = "is an input; a rule assigns outputs" if output.text in self.words.inputs \
@@ -222,7 +221,7 @@ class Condition:
         name, singletons, linear = known
         hedges, term = self.modified()
         span = self.reader.span(output, term)
-        words = tuple(h.lower() for h in hedges)
+        words = (*(h.lower() for h in hedges), *carried)
         if term.text in singletons:
             t = singletons[term.text]
             return m.Assignment(name, m.Linear(t.params[0]), None, t.name, span, words)
@@ -231,3 +230,20 @@ class Condition:
         raise self.reader.fail(term, "FR101", f"unknown term '{term.text}' of output "
                                f"'{output.text}'{did_you_mean(term.text, [*singletons, *linear])}")
 
+
+
+def _split(conclusions: list[tuple[m.Assignment, float | None]]
+           ) -> list[tuple[float, list[m.Assignment]]]:
+    """Conclusions as groups of one weight that assign each output once: a ``WITH`` after an
+    earlier conclusion, or an output concluded twice (jFuzzyLogic's tests do it), makes a
+    rule of each group; both tools add every conclusion to its output, as these rules do."""
+    groups: list[tuple[float, list[m.Assignment]]] = []
+    for a, w in conclusions:
+        weight = 1.0 if w is None else w
+        group = next((g for v, g in groups if v == weight
+                      and all(b.output != a.output for b in g)), None)
+        if group is None:
+            groups.append((weight, [a]))
+        else:
+            group.append(a)
+    return groups

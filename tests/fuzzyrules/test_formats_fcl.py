@@ -185,3 +185,82 @@ def test_errors_point_into_the_fcl_file(change: tuple[str, str], message: str) -
     with pytest.raises(RuleBaseError) as info:
         fcl.loads(STANDARD.replace(*change), path="t.fcl")
     assert str(info.value).splitlines()[0] == message
+
+
+# The shape of FuzzyLite's examples/takagi-sugeno/octave/sugeno_tip_calculator.fcl: hedges on
+# conclusions, which FuzzyLite applies to the rule's activation in place.
+HEDGED_CONCLUSIONS = """FUNCTION_BLOCK sugeno_tip_calculator
+VAR_INPUT
+  FoodQuality: REAL;
+  Service: REAL;
+END_VAR
+VAR_OUTPUT
+  CheapTip: REAL;
+  AverageTip: REAL;
+  GenerousTip: REAL;
+END_VAR
+FUZZIFY FoodQuality
+  RANGE := (1.000 .. 10.000);
+  TERM Bad := Trapezoid 0.000 1.000 3.000 7.000;
+  TERM Good := Trapezoid 3.000 7.000 10.000 11.000;
+END_FUZZIFY
+FUZZIFY Service
+  RANGE := (1.000 .. 10.000);
+  TERM Bad := Trapezoid 0.000 1.000 3.000 7.000;
+  TERM Good := Trapezoid 3.000 7.000 10.000 11.000;
+END_FUZZIFY
+""" + "".join(f"""DEFUZZIFY {tip}
+  RANGE := (5.000 .. 25.000);
+  TERM Low := 10.000;
+  TERM Medium := 15.000;
+  TERM High := 20.000;
+  METHOD : COGS;
+  DEFAULT := nan;
+END_DEFUZZIFY
+""" for tip in ("CheapTip", "AverageTip", "GenerousTip")) + """RULEBLOCK
+  AND : EPROD;
+  RULE 1 : if FoodQuality is extremely Bad and Service is extremely Bad then CheapTip is extremely Low and AverageTip is very Low and GenerousTip is Low
+  RULE 2 : if FoodQuality is Good and Service is extremely Bad then CheapTip is Low and AverageTip is Low and GenerousTip is Medium
+  RULE 3 : if FoodQuality is very Good and Service is very Bad then CheapTip is Low and AverageTip is Medium and GenerousTip is High
+  RULE 4 : if FoodQuality is Bad and Service is Bad then CheapTip is Low and AverageTip is Low and GenerousTip is Medium
+  RULE 5 : if FoodQuality is Good and Service is Bad then CheapTip is Low and AverageTip is Medium and GenerousTip is High
+  RULE 6 : if FoodQuality is extremely Good and Service is Bad then CheapTip is Low and AverageTip is Medium and GenerousTip is very High
+  RULE 7 : if FoodQuality is Bad and Service is Good then CheapTip is Low and AverageTip is Medium and GenerousTip is High
+  RULE 8 : if FoodQuality is Good and Service is Good then CheapTip is Medium and AverageTip is Medium and GenerousTip is very High
+  RULE 9 : if FoodQuality is very Bad and Service is very Good then CheapTip is Low and AverageTip is Medium and GenerousTip is High
+  RULE 10 : if FoodQuality is very very Good and Service is very very Good then CheapTip is High and AverageTip is very High and GenerousTip is extremely High
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+"""
+
+
+def test_a_hedge_on_a_conclusion_carries_to_the_conclusions_after_it() -> None:
+    # pyfuzzylite 8.0.6 on FuzzyLite's sugeno_tip_calculator.fll at FoodQuality=5, Service=5
+    out = fcl.loads(HEDGED_CONCLUSIONS).compile().evaluate(FoodQuality=5, Service=5)
+    assert out["CheapTip"] == pytest.approx(10.74943525, abs=1e-8)
+    assert out["AverageTip"] == pytest.approx(13.42042012, abs=1e-8)
+    assert out["GenerousTip"] == pytest.approx(17.86423841, abs=1e-8)
+
+
+def test_an_output_concluded_twice_counts_both_conclusions() -> None:
+    # jFuzzyLogic's tests conclude one output twice; both tools add each conclusion to it:
+    # at x = 0.25, low is 0.75 and high 0.25, so (0.75 * (1 + 3) + 0.25 * 5) / (2 * 0.75 + 0.25)
+    text = """FUNCTION_BLOCK twice
+VAR_INPUT x : REAL; END_VAR
+VAR_OUTPUT y : REAL; END_VAR
+FUZZIFY x
+  TERM low := (0, 1) (1, 0);
+  TERM high := (0, 0) (1, 1);
+END_FUZZIFY
+DEFUZZIFY y
+  TERM one := 1; TERM three := 3; TERM five := 5;
+  METHOD : COGS;
+END_DEFUZZIFY
+RULEBLOCK rules
+  RULE 1 : IF x IS low THEN y IS one, y IS three;
+  RULE 2 : IF x IS high THEN y IS five;
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+"""
+    out = fcl.loads(text).compile().evaluate(x=0.25)
+    assert out["y"] == pytest.approx((0.75 * 4 + 0.25 * 5) / 1.75)
