@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import re
 from collections.abc import Iterator
 
 from .. import model as m
@@ -29,6 +30,7 @@ _AND = {ours: theirs.upper() for theirs, ours in CONJUNCTIONS.items()}
 _OR = {ours: theirs.upper() for theirs, ours in DISJUNCTIONS.items()}
 _STANDARD_NORMS = frozenset({"MIN", "PROD", "BDIF", "MAX", "ASUM", "BSUM", "NSUM"})
 _RESERVED = frozenset(KEYWORDS | {"any"})
+_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
 
 def _n(value: float) -> str:
@@ -54,6 +56,16 @@ def _points(term: m.Term) -> list[tuple[float, float]] | None:
     return None
 
 
+def _problem(name: str) -> str | None:
+    """Why FCL cannot hold ``name``: IEC 61131-3 identifiers (FuzzyLite and jFuzzyLogic read
+    the same) are ASCII letters, digits and ``_``, and no keyword."""
+    if not _IDENTIFIER.fullmatch(name):
+        return "an FCL name has only ASCII letters, digits and '_', not starting with a digit"
+    if name.lower() in _RESERVED:
+        return "it is an FCL keyword"
+    return None
+
+
 def _variables(rb: RuleBase) -> list[m.InputVariable | m.OutputVariable]:
     return [*rb.inputs, *rb.outputs]
 
@@ -62,9 +74,8 @@ class _Writer:
     def __init__(self, rb: RuleBase, extensions: bool) -> None:
         self.rb, self.extensions = rb, extensions
         variables = [*(v.name for v in rb.inputs), *(o.name for o in rb.outputs)]
-        self.names = foreign_names(variables, _RESERVED, fold_case=True)
-        self.terms = {v.name: foreign_names([t.name for t in v.terms], _RESERVED,
-                                            fold_case=True)
+        self.names = foreign_names(variables, _problem, "FCL")
+        self.terms = {v.name: foreign_names([t.name for t in v.terms], _problem, "FCL")
                       for v in _variables(rb)}
         self.generated: dict[str, dict[m.Linear, str]] = {o.name: {} for o in rb.outputs}
         aggregates = {o.aggregate for o in rb.outputs}
@@ -96,7 +107,10 @@ class _Writer:
     # --- sections ----------------------------------------------------------------------
 
     def header(self) -> Iterator[str]:
-        yield f"FUNCTION_BLOCK {self.rb.name or 'fuzzyrules'}"
+        name = self.rb.name or "fuzzyrules"
+        if _problem(name) is not None:
+            raise ExportError(f"FCL cannot hold the name '{name}': {_problem(name)}")
+        yield f"FUNCTION_BLOCK {name}"
         for kind, variables in (("VAR_INPUT", self.rb.inputs), ("VAR_OUTPUT", self.rb.outputs)):
             yield ""
             yield kind
@@ -108,9 +122,10 @@ class _Writer:
             yield from ("", f"FUZZIFY {self.names[v.name]}")
             for t in v.terms:
                 yield f"    TERM {self.terms[v.name][t.name]} := {self.input_term(t, v)};"
-            yield f"    RANGE := ({_n(v.universe.low)} .. {_n(v.universe.high)});"
-            if v.outside != "allow":
-                self.extension(f"input '{v.name}' clipped to its range (LOCK : RANGE)")
+            if v.outside != "allow":  # IEC's FUZZIFY has no RANGE: without a LOCK, none needed
+                self.extension(f"input '{v.name}' clipped to its range (RANGE and LOCK : "
+                               "RANGE in FUZZIFY)")
+                yield f"    RANGE := ({_n(v.universe.low)} .. {_n(v.universe.high)});"
                 yield "    LOCK : RANGE;"
             yield "END_FUZZIFY"
 
@@ -178,23 +193,28 @@ class _Writer:
             if self.block_accu is not None:
                 yield f"    ACCU : {self.norm(_OR, self.block_accu)};"
             for rule in rules:
-                number += 1
-                yield f"    {self.rule(rule, number)}"
+                for a in rule.consequents:
+                    number += 1
+                    yield f"    {self.rule(rule, a, number)}"
             yield "END_RULEBLOCK"
 
-    def rule(self, rule: m.Rule, number: int) -> str:
-        label = rule.id if rule.id and (rule.id.isidentifier() or rule.id.isdigit()) \
-            and rule.id.lower() not in _RESERVED else str(number)
-        then = ", ".join(self.conclusion(a, rule) for a in rule.consequents)
-        weight = f" WITH {_n(rule.weight)}" if rule.weight != 1.0 else ""
-        return f"RULE {label} : IF {self.condition(rule.antecedent, rule)} THEN {then}{weight};"
+    def rule(self, rule: m.Rule, a: m.Assignment, number: int) -> str:
+        """One conclusion per rule, rule words in lower case: FuzzyLite reads only ``if is
+        then and or with not`` and ``and`` between conclusions, jFuzzyLogic only ``,``; both
+        add each conclusion to its output, so one rule per conclusion means the same."""
+        label = rule.id if rule.id and len(rule.consequents) == 1 and (
+            rule.id.isidentifier() or rule.id.isdigit()) and rule.id.lower() not in _RESERVED \
+            else str(number)
+        weight = f" with {_n(rule.weight)}" if rule.weight != 1.0 else ""
+        return (f"RULE {label} : if {self.condition(rule.antecedent, rule)} then "
+                f"{self.conclusion(a, rule)}{weight};")
 
     def conclusion(self, a: m.Assignment, rule: m.Rule) -> str:
         if a.hedges:
             self.extension(f"{rule.label}: hedges on a conclusion")
         term = self.terms[a.output][a.term] if a.term is not None else \
             self.generated[a.output][a.value]  # type: ignore[index]
-        return " ".join([self.names[a.output], "IS", *a.hedges, term])
+        return " ".join([self.names[a.output], "is", *a.hedges, term])
 
     def condition(self, a: m.Antecedent, rule: m.Rule, depth: int = 0) -> str:
         """``a`` in FCL, parenthesised only where the reader's left fold needs it: under
@@ -208,14 +228,13 @@ class _Writer:
             if a.term == m.ANY or [h for h in a.hedges if h != "not"] or len(a.hedges) > 1:
                 self.extension(f"{rule.label}: hedges or 'any' in a condition")
             term = a.term if a.term == m.ANY else self.terms[a.variable][a.term]
-            hedges = ["NOT" if h == "not" else h for h in a.hedges]
-            return " ".join([self.names[a.variable], "IS", *hedges, term])
+            return " ".join([self.names[a.variable], "is", *a.hedges, term])
         if isinstance(a, m.Not):
-            return f"NOT ({self.condition(a.operand, rule, depth + 2)})"
+            return f"not ({self.condition(a.operand, rule, depth + 2)})"
         parts = [self.condition(o, rule, depth) if isinstance(o, (m.Proposition, m.Not)) or
                  (k == 0 and type(o) is type(a)) else f"({self.condition(o, rule, depth + 1)})"
                  for k, o in enumerate(a.operands)]
-        return (" AND " if isinstance(a, m.And) else " OR ").join(parts)
+        return (" and " if isinstance(a, m.And) else " or ").join(parts)
 
 
 def dumps(rb: RuleBase, *, extensions: bool = True) -> str:

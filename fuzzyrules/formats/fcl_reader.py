@@ -22,7 +22,7 @@ from . import building
 from .fcl_lexer import ACCUMULATIONS, tokens
 from .fcl_rules import Condition, Vocabulary
 from .fll_terms import CLASSES, read_input_term
-from .names import Names, identifier
+from .names import Names, kept
 from .reading import Cursor, Failed, Reader, Token
 
 __all__ = ["loads"]
@@ -345,7 +345,7 @@ def _assemble(importer: _Import) -> RuleBase:
     outs = [o for o in results if o is not None]
     single = blocks[0] if len(blocks) == 1 else m.RuleBlock("", "min", "max")
     return RuleBase(
-        name=identifier(importer.system) if importer.system else None,
+        name=kept(importer.system) if importer.system else None,
         inputs=tuple(v for v in variables if v is not None), outputs=tuple(outs),
         rules=tuple(rules), conjunction=single.conjunction, disjunction=single.disjunction,
         term_sets=tuple(building.output_term_set(o.name, o.terms, o.universe)

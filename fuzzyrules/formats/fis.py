@@ -44,11 +44,21 @@ def _mf(term: m.Term, owner: str) -> str:
     return f"'{term.name}':'{kind}',[{' '.join(map(_n, params))}]"
 
 
+def _problem(name: str) -> str | None:
+    """Why a .fis cannot hold ``name``: MATLAB quotes names with ``'``."""
+    return "a .fis name cannot hold a quote" if "'" in name else None
+
+
+def _variables(rb: RuleBase) -> list[m.InputVariable | m.OutputVariable]:
+    return [*rb.inputs, *rb.outputs]
+
+
 class _Writer:
     def __init__(self, rb: RuleBase) -> None:
         self.rb = rb
-        self.names = foreign_names([*(v.name for v in rb.inputs),
-                                    *(o.name for o in rb.outputs)], frozenset())
+        names = [rb.name or "", *(v.name for v in rb.inputs), *(o.name for o in rb.outputs),
+                 *(t.name for v in _variables(rb) for t in v.terms)]
+        self.names = foreign_names(names, _problem, ".fis")
         self.check_system()
         self.mfs: dict[str, list[tuple[str, m.Linear]]] = {}
         for o in rb.outputs:

@@ -20,7 +20,7 @@ from ..errors import Span
 from ..language.arithmetic import did_you_mean
 from ..rule_base import RuleBase
 from . import building
-from .names import Names, identifier
+from .names import Names, kept
 from .reading import Failed, Reader, Token, words
 
 __all__ = ["MF_TYPES", "loads"]
@@ -309,7 +309,7 @@ def _assemble(importer: _Import) -> RuleBase:
     outputs = tuple(o for o, _ in importer.outputs)
     name = _string(reader, system.values["Name"]) if "Name" in system.values else ""
     return RuleBase(
-        name=identifier(name) if name else None, inputs=tuple(importer.inputs),
+        name=kept(name) if name else None, inputs=tuple(importer.inputs),
         outputs=outputs, rules=tuple(rules),
         conjunction="min" if methods["AndMethod"] == "min" else "product",
         disjunction="max" if methods["OrMethod"] == "max" else "probsum",

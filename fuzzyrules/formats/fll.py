@@ -17,6 +17,7 @@ from ..language.printer import format_number
 from ..rule_base import RuleBase
 from .fll_formula import write_formula
 from .fll_reader import loads
+from .fll_sections import fuzzylite_identifier
 from .fll_terms import SNORMS, TNORMS, write_input_term
 from .writing import ExportError, foreign_names
 
@@ -39,6 +40,16 @@ def _n(value: float) -> str:
     return format_number(value)
 
 
+def _problem(name: str, words: frozenset[str], what: str) -> str | None:
+    """Why FuzzyLite would not read ``name`` back as itself: it keeps only letters, digits
+    and ``_``, and reads its own words as what they are."""
+    if fuzzylite_identifier(name) != name:
+        return "FuzzyLite keeps only letters, digits and '_' in names"
+    if name in words:
+        return f"FuzzyLite reads it as {what}"
+    return None
+
+
 def _variables(rb: RuleBase) -> list[m.InputVariable | m.OutputVariable]:
     return [*rb.inputs, *rb.outputs]
 
@@ -48,10 +59,14 @@ class _Writer:
         self.rb = rb
         formulas = any(a.value is None for r in rb.rules for a in r.consequents) or \
             any(t.family == "power" for v in rb.inputs for t in v.terms)
-        reserved = _FORMULA_WORDS if formulas else frozenset()
+        words = _FORMULA_WORDS if formulas else frozenset()
         self.names = foreign_names([*(v.name for v in rb.inputs),
-                                    *(o.name for o in rb.outputs)], reserved)
-        self.terms = {v.name: foreign_names([t.name for t in v.terms], _TERM_WORDS)
+                                    *(o.name for o in rb.outputs)],
+                                   lambda n: _problem(n, words, "a function of FuzzyLite's "
+                                                      "formulas"), "FLL")
+        self.terms = {v.name: foreign_names([t.name for t in v.terms],
+                                            lambda n: _problem(n, _TERM_WORDS, "a hedge"),
+                                            "FLL")
                       for v in _variables(rb)}
         self.generated: dict[str, dict[object, tuple[str, str]]] = {o.name: {} for o in
                                                                      rb.outputs}

@@ -21,7 +21,7 @@ from .fll_formula import parse_formula
 from .fll_rules import InputRef, OutputRef, RuleParser
 from .fll_sections import Entry, Section, fuzzylite_identifier, sections
 from .fll_terms import OUTPUT_CLASSES, SNORMS, TNORMS, read_input_term
-from .names import Names, identifier
+from .names import Names, kept
 from .reading import Reader, Token, words
 
 __all__ = ["loads"]
@@ -333,7 +333,7 @@ def _assemble(importer: _Import, blocks_found: list[Section], name: str | None
     labels = Names()
     blocks, rules = [], []
     for s in blocks_found:
-        label = labels.add(identifier(s.name.text or "rules")) if len(blocks_found) > 1 \
+        label = labels.add(s.name.text or "rules") if len(blocks_found) > 1 \
             else None
         found = reader.attempt(importer.block, s, parser, label)
         if found is not None:
@@ -344,7 +344,7 @@ def _assemble(importer: _Import, blocks_found: list[Section], name: str | None
     term_sets = tuple(building.output_term_set(o.name, o.terms, o.universe)
                       for o in outputs if o.term_set is not None)
     return RuleBase(
-        name=identifier(name) if name else None, inputs=tuple(importer.variables),
+        name=kept(name) if name else None, inputs=tuple(importer.variables),
         outputs=tuple(outputs), rules=tuple(rules), conjunction=single.conjunction,
         disjunction=single.disjunction, term_sets=term_sets,
         blocks=tuple(blocks) if len(blocks) > 1 else (), path=reader.path, source=reader.text)

@@ -1,70 +1,48 @@
-"""Names across formats: foreign names made valid in the rule language, and ours made valid
-in the foreign format, each mapping one-to-one within its namespace.
+"""Names across formats: every foreign name is kept as it is (the rule language quotes what
+is not an identifier), and ours are checked against what the target format can hold.
 
-The rule language allows ``[A-Za-z_][A-Za-z0-9_]*`` minus its keywords and built-in constants.
-A foreign name is kept when it is valid; otherwise accents are dropped (``é`` -> ``e``), every
-run of other characters becomes ``_`` (``obstacle[2,3]`` -> ``obstacle_2_3``), a leading digit
-gets a ``_`` in front, a reserved word gets one behind (``input`` -> ``input_``), and a name
-already taken gets ``_2``, ``_3``, ... (docs/interop.md).
+Only two things change a foreign name: a backtick, which a quoted name cannot hold, becomes
+``'``, and a name a namespace already holds for another thing (MATLAB's nine terms called
+``out1mf``) gets ``_2``, ``_3``, ... (docs/interop.md).
 """
 
 from __future__ import annotations
 
 import re
-import unicodedata
 from collections.abc import Iterable
 
-from ..language.arithmetic import BUILTINS
-from ..language.keywords import RESERVED
-from ..model import ANY
+from ..language.names import QUOTE
 
-__all__ = ["OUR_RESERVED", "Names", "identifier"]
+__all__ = ["ELEMENT", "Names", "kept"]
 
-OUR_RESERVED = frozenset(RESERVED | set(BUILTINS) | {ANY})
-_VALID = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+ELEMENT = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)\[([0-9]+(?:,[0-9]+)*)\]")
 
 
-def identifier(text: str, reserved: frozenset[str] = OUR_RESERVED, *,
-               fold_case: bool = False) -> str:
-    """``text`` as a valid name that is not one of ``reserved`` (compared case-insensitively
-    when ``fold_case``)."""
-    ascii_text = unicodedata.normalize("NFKD", text).encode("ascii", "ignore").decode()
-    name = re.sub(r"[^A-Za-z0-9_]+", "_", ascii_text.strip()).strip("_") \
-        if not _VALID.fullmatch(ascii_text) else ascii_text
-    if not name:
-        name = "_"
-    if name[0].isdigit():
-        name = "_" + name
-    if (name.lower() if fold_case else name) in reserved:
-        name += "_"
-    return name
+def kept(foreign: str) -> str:
+    """A foreign name as ours: itself, but for backticks; ``_`` for an empty one."""
+    return foreign.replace(QUOTE, "'") or "_"
 
 
 class Names:
-    """One namespace: each foreign name gets one name of ours, and no two share it."""
+    """One namespace: each foreign name is kept, and no two things share one."""
 
-    def __init__(self, reserved: frozenset[str] = OUR_RESERVED, *, fold_case: bool = False,
-                 taken: Iterable[str] = ()) -> None:
-        self.reserved = reserved
-        self.fold_case = fold_case
+    def __init__(self, taken: Iterable[str] = ()) -> None:
         self.mapped: dict[str, str] = {}
-        self.used = {self.key(n) for n in taken}
-
-    def key(self, name: str) -> str:
-        return name.lower() if self.fold_case else name
+        self.used = set(taken)
 
     def add(self, foreign: str) -> str:
-        """The name for ``foreign``, made up on first sight."""
+        """The name for ``foreign``: itself, unless something else holds it already."""
         if foreign in self.mapped:
             return self.mapped[foreign]
-        base = identifier(foreign, self.reserved, fold_case=self.fold_case)
+        base = kept(foreign)
         name, k = base, 1
-        while self.key(name) in self.used:
+        while name in self.used:
             k += 1
             name = f"{base}_{k}"
         self.mapped[foreign] = name
-        self.used.add(self.key(name))
+        self.used.add(name)
         return name
 
     def get(self, foreign: str) -> str | None:
         return self.mapped.get(foreign)
+

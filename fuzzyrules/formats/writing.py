@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 
 from .. import model as m
 from ..errors import FuzzyRulesError
 from ..rule_base import RuleBase
-from .names import Names
+from .names import ELEMENT, Names
 
 __all__ = ["ExportError", "consequent_values", "foreign_names", "output_range"]
 
@@ -17,21 +17,22 @@ class ExportError(FuzzyRulesError):
     """A rule base that the target format cannot express."""
 
 
-def foreign_names(names: Iterable[str], reserved: frozenset[str], *,
-                  fold_case: bool = False) -> dict[str, str]:
-    """Each of our names -> a name valid in the target format (``value[2,1]`` ->
-    ``value_2_1``), one-to-one; ``reserved`` are the target's own words."""
+def foreign_names(names: Iterable[str], problem: Callable[[str], str | None], target: str
+                  ) -> dict[str, str]:
+    """Each of our names -> the name written in ``target``: itself, or for an input array's
+    element ``value[2,1]`` a free ``value_2_1`` (no target has arrays). `ExportError` names
+    a name ``problem`` objects to (it says why the target cannot hold it, or None)."""
     names = list(names)
-    space = Names(reserved, fold_case=fold_case)
+    space = Names(names)
     mapped: dict[str, str] = {}
     for name in names:
-        key = space.key(name)
-        if "[" not in name and key not in reserved and key not in space.used:
-            mapped[name] = name
-            space.used.add(key)
-    for name in names:
-        if name not in mapped:
-            mapped[name] = space.add(name)
+        element = ELEMENT.fullmatch(name)
+        written = space.add(f"{element.group(1)}_{element.group(2).replace(',', '_')}") \
+            if element else name
+        why = problem(written)
+        if why is not None:
+            raise ExportError(f"{target} cannot hold the name '{name}': {why}")
+        mapped[name] = written
     return mapped
 
 

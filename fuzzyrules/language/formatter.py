@@ -16,6 +16,7 @@ from typing import Any
 from ..errors import FuzzyRulesError, RuleBaseError, Span
 from ..model import Expr
 from . import tree as t
+from .names import format_name
 from .parse import parse
 from .printer import FIRES, format_antecedent, format_expr
 
@@ -95,7 +96,7 @@ def _end(lines: list[str], line: int) -> int:
 
 def _pieces(s: t.Statement, lines: list[str]) -> list[_Piece]:
     if isinstance(s, t.TermsDecl):
-        head = f"terms {s.name.name} {_universe(s.universe)}:"
+        head = f"terms {_n(s.name)} {_universe(s.universe)}:"
         return [_Piece(head, s.span.line), *map(_term, s.terms)]
     if isinstance(s, t.InputDecl) and s.universe is not None:
         assert s.term_set is None  # the grammar gives a universe (with terms or none), or a set
@@ -112,11 +113,11 @@ def _statement(s: t.Statement) -> str:
     """The one line of a statement that has no block."""
     match s:
         case t.SystemDecl():
-            return f"system {s.name.name}"
+            return f"system {_n(s.name)}"
         case t.ConstDecl():
-            return f"const {s.name.name} = {format_expr(s.expr)}"
+            return f"const {_n(s.name)} = {format_expr(s.expr)}"
         case t.InputDecl(term_set=t.Ident() as term_set):
-            return f"input {_names(s.names)} : {term_set.name}{_options(s.options)}"
+            return f"input {_names(s.names)} : {_n(term_set)}{_options(s.options)}"
         case t.OutputDecl():
             universe = f" {_universe(s.universe)}" if s.universe is not None else ""
             return (f"output {_names(s.names)}{universe} : {s.defuzzifier.name}"
@@ -125,21 +126,21 @@ def _statement(s: t.Statement) -> str:
             return _setting(s)
         case t.BlockDecl():
             settings = ", ".join(map(_setting, s.settings))
-            return f"block {s.name.name}" + (f": {settings}" if settings else "")
+            return f"block {_n(s.name)}" + (f": {settings}" if settings else "")
         case t.RuleDecl():
-            head = f"rule {s.id.name}: " if s.id is not None else ""
+            head = f"rule {_n(s.id)}: " if s.id is not None else ""
             consequents = " and ".join(map(_consequent, s.consequents))
             return (f"{head}if {format_antecedent(s.antecedent)} then {consequents}"
                     f"{_weight(s.weight)}")
         case t.DomainDecl():
-            members = ", ".join(m.name for m in s.members)
+            members = ", ".join(map(_n, s.members))
             return f"domain {s.kind.name}({members}{', ...' if s.partial else ''})"
         case t.ExpectDecl() if s.spelling == "fires":
             return FIRES
         case t.MonotoneDecl():
             direction = "increasing" if s.increasing else "decreasing"
             within = f" within {format_expr(s.tolerance)}" if s.tolerance is not None else ""
-            return f"expect {s.output.name} {direction} in {format_expr(s.input)}{within}"
+            return f"expect {_n(s.output)} {direction} in {format_expr(s.input)}{within}"
         case t.ExpectDecl():
             parts = [format_expr(s.operands[0])]
             for op, operand in zip(s.operators, s.operands[1:], strict=True):
@@ -151,9 +152,9 @@ def _statement(s: t.Statement) -> str:
 
 def _table(s: t.TableDecl, lines: list[str]) -> list[_Piece]:
     """Header, rows aligned in left-justified columns two spaces apart, and the closing line."""
-    labels = f" labels {s.labels.name}" if s.labels is not None else ""
-    head = (f"table {s.name.name}[{', '.join(i.name for i in s.indices)}]{labels}: if "
-            f"{format_antecedent(s.antecedent)} then {s.output.name} = [")
+    labels = f" labels {_n(s.labels)}" if s.labels is not None else ""
+    head = (f"table {_n(s.name)}[{', '.join(i.name for i in s.indices)}]{labels}: if "
+            f"{format_antecedent(s.antecedent)} then {_n(s.output)} = [")
     cells = [[format_expr(c.value) for c in row] for row in s.rows]
     widths = [max(len(row[j]) for row in cells if j < len(row))
               for j in range(max(map(len, cells)))]
@@ -167,8 +168,14 @@ def _table(s: t.TableDecl, lines: list[str]) -> list[_Piece]:
 
 
 def _term(d: t.TermDef) -> _Piece:
-    text = f"{d.name.name} = {d.family.name}({', '.join(format_expr(a) for a in d.args)})"
+    text = f"{_n(d.name)} = {d.family.name}({', '.join(format_expr(a) for a in d.args)})"
     return _Piece(text, d.span.line, INDENT, inner=True)
+
+
+def _n(ident: t.Ident) -> str:
+    """A name as written bare, or quoted only if it needs quotes: a bare keyword stays the
+    error it is."""
+    return format_name(ident.name) if ident.quoted else ident.name
 
 
 def _universe(u: t.UniverseDecl) -> str:
@@ -176,12 +183,12 @@ def _universe(u: t.UniverseDecl) -> str:
 
 
 def _names(names: tuple[t.Declared, ...]) -> str:
-    return ", ".join(d.name.name + (f"[{', '.join(format_expr(e) for e in d.shape)}]"
+    return ", ".join(_n(d.name) + (f"[{', '.join(format_expr(e) for e in d.shape)}]"
                                     if d.shape else "") for d in names)
 
 
 def _options(options: tuple[t.Option, ...]) -> str:
-    return "".join(f", {o.name.name}" + (f" {format_expr(o.value)}" if o.value is not None
+    return "".join(f", {_n(o.name)}" + (f" {format_expr(o.value)}" if o.value is not None
                                           else "") for o in options)
 
 
@@ -191,9 +198,9 @@ def _setting(s: t.SettingDecl) -> str:
 
 def _consequent(c: t.ConsequentDecl) -> str:
     if c.term is not None:
-        return " ".join([c.output.name, "is", *(h.name for h in c.hedges), c.term.name])
+        return " ".join([_n(c.output), "is", *(h.name for h in c.hedges), _n(c.term)])
     assert c.expr is not None  # the grammar gives a term or an expression
-    return f"{c.output.name} = {format_expr(c.expr)}"
+    return f"{_n(c.output)} = {format_expr(c.expr)}"
 
 
 def _weight(weight: Expr | None) -> str:

@@ -14,7 +14,7 @@ from .. import model as m
 from ..errors import Diagnostic, RuleBaseError, Span
 from ..limits import MAX_DEPTH, MAX_NESTING, MAX_SOURCE_CHARS, line_breaks, prescan
 from . import tree as t
-from .grammar import parser
+from .grammar import parser, quoted
 from .keywords import COVERAGE, STATEMENT_STARTS
 
 __all__ = ["MAX_NESTING", "MAX_SOURCE_CHARS", "parse"]
@@ -164,7 +164,7 @@ class _Builder(Transformer[Token, Any]):
                     token.end_line or token.line or 1, token.end_column or (token.column or 1) + 1)
 
     def _ident(self, token: Token) -> t.Ident:
-        return t.Ident(str(token), self._tok(token))
+        return t.Ident(str(token), self._tok(token), token.type == "NAME" and quoted(token))
 
     # statements
     def system_decl(self, meta: Meta, c: list[Any]) -> t.SystemDecl:

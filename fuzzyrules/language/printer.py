@@ -10,6 +10,9 @@ import math
 from typing import TYPE_CHECKING
 
 from .. import model as m
+from .arithmetic import BUILTINS, FUNCTIONS
+from .keywords import COVERAGE
+from .names import format_name as q
 
 if TYPE_CHECKING:
     from ..rule_base import RuleBase
@@ -37,16 +40,17 @@ def format_number(value: float) -> str:
 def format_expr(e: m.Expr, parent: int = 0, right: bool = False) -> str:
     if isinstance(e, m.Num):
         return e.text or format_number(e.value)
-    if isinstance(e, m.Name):
-        return e.name
+    if isinstance(e, m.Name):  # built-in constants are bare; an input so named wins anyway
+        return e.name if e.name in BUILTINS or e.name == COVERAGE else q(e.name)
     if isinstance(e, m.Unit):
         return f"{format_expr(e.operand, 5)} {e.unit}"
     if isinstance(e, m.Call):
-        return f"{e.func}({', '.join(format_expr(a) for a in e.args)})"
+        return f"{q(e.func) if e.func not in FUNCTIONS else e.func}" \
+            f"({', '.join(format_expr(a) for a in e.args)})"
     if isinstance(e, m.Point):
         return f"({format_expr(e.x)}, {format_expr(e.y)})"
     if isinstance(e, m.Indexed):
-        return f"{e.name}[{', '.join(format_expr(i) for i in e.indices)}]"
+        return f"{q(e.name)}[{', '.join(format_expr(i) for i in e.indices)}]"
     if isinstance(e, m.Keyword):
         return f"{format_expr(e.target)}={format_expr(e.value)}"
     if isinstance(e, m.Unary):
@@ -64,9 +68,9 @@ def format_expr(e: m.Expr, parent: int = 0, right: bool = False) -> str:
 def format_antecedent(a: m.Antecedent, parent: int = 0) -> str:
     if isinstance(a, m.Proposition):
         # a resolved element is named "x[1,2]"; an unresolved one (a table's) keeps its indices
-        variable = (f"{a.variable}[{', '.join(format_expr(i) for i in a.indices)}]"
-                    if a.indices else a.variable.replace(",", ", "))
-        return " ".join([variable, "is", *a.hedges, a.term])
+        variable = (f"{q(a.variable)}[{', '.join(format_expr(i) for i in a.indices)}]"
+                    if a.indices else q(a.variable))
+        return " ".join([variable, "is", *a.hedges, q(a.term) if a.term != m.ANY else a.term])
     if isinstance(a, m.Not):
         return f"not {format_antecedent(a.operand, 3)}"
     level, word = (1, " or ") if isinstance(a, m.Or) else (2, " and ")
@@ -75,7 +79,8 @@ def format_antecedent(a: m.Antecedent, parent: int = 0) -> str:
 
 
 def _linear(value: m.Linear) -> str:
-    parts = [f"{format_number(c)} * {name}" for name, c in value.coefficients]
+    parts = [f"{format_number(c)} * {format_expr(m.Name(name))}"
+             for name, c in value.coefficients]
     if value.constant != 0.0 or not parts:
         parts.append(format_number(value.constant))
     return " + ".join(parts).replace("+ -", "- ")
@@ -83,15 +88,20 @@ def _linear(value: m.Linear) -> str:
 
 def _consequent(a: m.Assignment) -> str:
     if a.term is not None:
-        return " ".join([a.output, "is", *a.hedges, a.term])
+        return " ".join([q(a.output), "is", *a.hedges, q(a.term)])
     if a.expr is not None:
-        return f"{a.output} = {format_expr(a.expr)}"
+        return f"{q(a.output)} = {format_expr(a.expr)}"
     assert a.value is not None  # a nonlinear consequent always keeps its expression
-    return f"{a.output} = {_linear(a.value)}"
+    return f"{q(a.output)} = {_linear(a.value)}"
+
+
+def _rule_id(rule_id: str) -> str:
+    """A number or a table cell's ``push[1,2]`` as it is; another label as a name."""
+    return rule_id if rule_id[:1].isdigit() or "[" in rule_id else q(rule_id)
 
 
 def format_rule(rule: m.Rule) -> str:
-    head = f"rule {rule.id}: " if rule.id is not None else ""
+    head = "" if rule.id is None else f"rule {_rule_id(rule.id)}: "
     text = (f"{head}if {format_antecedent(rule.antecedent)} then "
             f"{' and '.join(_consequent(a) for a in rule.consequents)}")
     if rule.weight != 1.0 or rule.weight_expr is not None:
@@ -116,18 +126,18 @@ def _term(term: m.Term) -> str:
                          for i in range(0, len(p), 2))
     else:
         args = ", ".join(format_number(p) for p in term.params)
-    return f"    {term.name} = {term.family}({args})"
+    return f"    {q(term.name)} = {term.family}({args})"
 
 
 def dumps(rb: RuleBase) -> str:
     """The rule base in canonical rule-language text."""
     blocks: list[list[str]] = []
     if rb.name:
-        blocks.append([f"system {rb.name}"])
+        blocks.append([f"system {q(rb.name)}"])
     if rb.constants:
-        blocks.append([f"const {c.name} = {format_expr(c.expr)}" for c in rb.constants])
+        blocks.append([f"const {q(c.name)} = {format_expr(c.expr)}" for c in rb.constants])
     for s in rb.term_sets:
-        blocks.append([f"terms {s.name} {_universe(s.universe)}:", *map(_term, s.terms)])
+        blocks.append([f"terms {q(s.name)} {_universe(s.universe)}:", *map(_term, s.terms)])
     declarations = [*_inputs(rb), *map(_output, rb.outputs)]
     settings = []
     if rb.conjunction != "min":
@@ -149,14 +159,14 @@ def _rules(rb: RuleBase) -> list[str]:
         if rule.block != current and rule.block is not None:
             block = next(b for b in rb.blocks if b.name == rule.block)
             settings = [f"and = {block.conjunction}", f"or = {block.disjunction}"]
-            lines.append(f"block {block.name}: {', '.join(settings)}")
+            lines.append(f"block {q(block.name)}: {', '.join(settings)}")
         current = rule.block
         lines.append(format_rule(rule))
     return lines
 
 
 def format_domain(s: m.Simplex) -> str:
-    return f"domain simplex({', '.join(s.members)}{', ...' if s.partial else ''})"
+    return f"domain simplex({', '.join(map(q, s.members))}{', ...' if s.partial else ''})"
 
 
 def format_expectation(e: m.Claim) -> str:
@@ -164,7 +174,7 @@ def format_expectation(e: m.Claim) -> str:
     within = f" within {format_number(e.tolerance)}" if e.tolerance else ""
     if isinstance(e, m.Monotonic):
         direction = "increasing" if e.increasing else "decreasing"
-        return f"expect {e.output} {direction} in {e.input}{within}"
+        return f"expect {q(e.output)} {direction} in {q(e.input)}{within}"
     if e.spelling == "fires":
         return FIRES
     parts = [format_expr(e.operands[0])]
@@ -180,7 +190,8 @@ def _inputs(rb: RuleBase) -> list[list[str]]:
     for v in rb.inputs:
         if v.array is not None and any(v.index):
             continue
-        name = v.name if v.array is None else f"{v.array}[{', '.join(map(str, shapes[v.array]))}]"
+        name = q(v.name) if v.array is None else \
+            f"{q(v.array)}[{', '.join(map(str, shapes[v.array]))}]"
         lines.append(_input(v, name))
     return lines
 
@@ -188,21 +199,21 @@ def _inputs(rb: RuleBase) -> list[list[str]]:
 def _input(v: m.InputVariable, name: str) -> list[str]:
     options = f", outside {v.outside}" if v.outside != "clip" else ""
     if v.term_set is not None:
-        return [f"input {name} : {v.term_set}{options}"]
+        return [f"input {name} : {q(v.term_set)}{options}"]
     if not v.terms:
         return [f"input {name} {_universe(v.universe)}{options}"]
     return [f"input {name} {_universe(v.universe)}{options}:", *map(_term, v.terms)]
 
 
 def _output(v: m.OutputVariable) -> list[str]:
-    text = f"output {v.name}"
+    text = f"output {q(v.name)}"
     if v.universe is not None:
         text += f" {_universe(v.universe)}"
     text += f" : {v.defuzzifier}"
     if v.default is not None:
         text += f", default {format_number(v.default)}"
     if v.term_set is not None:
-        text += f", terms {v.term_set}"
+        text += f", terms {q(v.term_set)}"
     if v.clip:
         text += ", clip"
     if v.aggregate is not None:

@@ -84,6 +84,8 @@ class _Builder:
         self.declared[ident.name] = (kind, ident.span)
 
     def check_name(self, ident: t.Ident, kind: str) -> None:
+        if ident.quoted:  # `input`, `pi`: a quoted name is never a keyword or a constant
+            return
         if ident.name in RESERVED:
             raise self.error(ident.span, "FR111",
                              f"'{ident.name}' is a keyword and cannot name {_a(kind)}")

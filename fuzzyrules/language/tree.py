@@ -41,6 +41,7 @@ __all__ = [
 class Ident:
     name: str
     span: Span
+    quoted: bool = False  # written `like this`: any text, keywords included, is a name
 
 
 @dataclass(frozen=True)

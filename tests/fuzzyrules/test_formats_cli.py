@@ -34,7 +34,7 @@ def test_convert_to_stdout_with_to() -> None:
     with resources.as_file(source) as path:
         code, out, _ = run("convert", str(path), "-", "--to", "rules")
     assert code == 0 and out.startswith("system sugeno1\n")
-    assert "input input_ on [-5, 5], outside allow:" in out  # 'input' is a keyword here
+    assert "input `input` on [-5, 5], outside allow:" in out  # MATLAB's name, quoted
 
 
 def test_what_a_format_cannot_say_exits_1(tmp_path: Path) -> None:

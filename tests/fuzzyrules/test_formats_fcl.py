@@ -148,8 +148,8 @@ def test_export_reads_back_and_standard_only_refuses_extensions() -> None:
         fcl.dumps(rb, extensions=False)
     clipped = fuzzyrules.loads("input x on [0, 1]:\n  a = triangle(0, 0.5, 1)\n"
                                "output y : weighted_average, default 0\nif x is a then y = 2")
-    with pytest.raises(ExportError, match=r"input 'x' clipped to its range \(LOCK : RANGE\) "
-                       "is not standard FCL"):
+    with pytest.raises(ExportError, match=r"input 'x' clipped to its range \(RANGE and "
+                       r"LOCK : RANGE in FUZZIFY\) is not standard FCL"):
         fcl.dumps(clipped, extensions=False)
     assert "LOCK :" not in fcl.dumps(fuzzyrules.loads(
         "input x on [0, 1], outside allow:\n  a = triangle(0, 0.5, 1)\n"
@@ -231,7 +231,7 @@ END_DEFUZZIFY
   RULE 10 : if FoodQuality is very very Good and Service is very very Good then CheapTip is High and AverageTip is very High and GenerousTip is extremely High
 END_RULEBLOCK
 END_FUNCTION_BLOCK
-"""
+"""  # noqa: E501 -- the rule lines as FuzzyLite writes them
 
 
 def test_a_hedge_on_a_conclusion_carries_to_the_conclusions_after_it() -> None:

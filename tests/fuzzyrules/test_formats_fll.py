@@ -17,7 +17,7 @@ import fuzzyrules
 from fuzzyrules import RuleBaseError
 from fuzzyrules.analysis.coverage import sample_domain, strongest_by_output
 from fuzzyrules.formats import fll
-from fuzzyrules.formats.names import Names, identifier
+from fuzzyrules.formats.names import Names
 from tests.conftest import RULEBASES
 from tests.fuzzyrules.random_systems import System, systems
 
@@ -178,12 +178,12 @@ def test_fuzzylite_5_keywords_are_read() -> None:
     assert output.aggregate == "max" and output.hold
 
 
-def test_names_are_made_valid_and_kept_apart() -> None:
+def test_names_are_kept_even_when_they_are_our_keywords() -> None:
     text = HEADER.replace("InputVariable: x", "InputVariable: input") + \
         OUTPUT.replace("OutputVariable: y", "OutputVariable: output") + \
         "RuleBlock:\n  rule: if input is low then output is b with 0.5\n"
     rb = load(text)
-    assert [v.name for v in rb.inputs] == ["input_"] and rb.outputs[0].name == "output_"
+    assert [v.name for v in rb.inputs] == ["input"] and rb.outputs[0].name == "output"
     assert rb.rules[0].weight == 0.5
     assert fuzzyrules.loads(fuzzyrules.formats.dumps(rb, ".rules")).inputs == rb.inputs
 
@@ -329,18 +329,15 @@ def test_nan_default_and_no_rule_fired_give_nan() -> None:
     assert math.isnan(load(text).compile().evaluate(x=1.0)["y"])
 
 
-@pytest.mark.parametrize(("foreign", "ours"), [
-    ("obstacle[2,3]", "obstacle_2_3"), ("température", "temperature"), ("2x", "_2x"),
-    ("input", "input_"), ("pi", "pi_"), ("food quality", "food_quality"), ("ok_1", "ok_1"),
-])
-def test_foreign_names_become_valid_names(foreign: str, ours: str) -> None:
-    assert identifier(foreign) == ours
+@pytest.mark.parametrize("foreign", ["input", "pi", "température", "2x", "ok_1", "a b"])
+def test_foreign_names_are_kept(foreign: str) -> None:
+    assert Names().add(foreign) == foreign
 
 
 def test_names_stay_one_to_one() -> None:
     space = Names()
-    assert [space.add(n) for n in ("a b", "a_b", "a-b", "a b")] == ["a_b", "a_b_2", "a_b_3",
-                                                                    "a_b"]
+    assert [space.add(n) for n in ("a", "a", "a`b", "")] == ["a", "a", "a'b", "_"]
+    assert Names(["out1mf"]).add("out1mf") == "out1mf_2"
 
 
 def test_errors_render_the_fll_line_with_a_caret() -> None:

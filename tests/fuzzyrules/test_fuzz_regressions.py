@@ -253,10 +253,10 @@ def test_fcl_conditions_carry_no_parentheses_the_left_fold_does_not_need() -> No
         condition = f"x is t and ({condition})"
     text = dumps(fuzzyrules.loads(_NOT_X.format(condition)), ".fcl")
     rule = next(line for line in text.splitlines() if "RULE 1" in line)
-    assert rule.count("(") == 64 and "IF x IS t AND (" in rule
+    assert rule.count("(") == 64 and "if x is t and (" in rule
     reads(text, "f.fcl")
     left = dumps(fuzzyrules.loads(_NOT_X.format("(x is t and x is t) and x is t")), ".fcl")
-    assert "IF x IS t AND x IS t AND x IS t THEN" in left
+    assert "if x is t and x is t and x is t then" in left
 
 
 def test_an_fcl_condition_nested_beyond_the_reader_s_limit_is_refused() -> None:
