@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import model as m
 from ..engine.membership import FloatArray
 from ..engine.strengths import GeneralLayer
 from ..rule_base import RuleBase
@@ -238,3 +239,15 @@ def _coordinates(factor: _Factor, r: int) -> FloatArray:
     bars = bars.reshape(-1, k - 1)
     edges = np.hstack([np.full((len(bars), 1), -1), bars, np.full((len(bars), 1), r + k - 1)])
     return (np.diff(edges, axis=1) - 1).T / r
+
+
+def gap_intent(output: m.OutputVariable) -> str | None:
+    """What the output declares it is where no rule fires, which makes a coverage gap its
+    intent (None when it declares nothing of the kind)."""
+    if output.hold:
+        return "it holds its last value there ('hold')"
+    if output.default_is_nan:
+        return "it is NaN there ('default nan')"
+    if output.defuzzifier == "weighted_sum" and output.default == 0.0:
+        return "a weighted_sum adds nothing there and its default is that empty sum, 0"
+    return None

@@ -12,7 +12,13 @@ import argparse
 from dataclasses import dataclass
 
 from .. import formats
-from ..analysis.coverage import DEFAULT_SAMPLES, DEFAULT_THRESHOLD, Coverage, coverage_by_output
+from ..analysis.coverage import (
+    DEFAULT_SAMPLES,
+    DEFAULT_THRESHOLD,
+    Coverage,
+    coverage_by_output,
+    gap_intent,
+)
 from ..analysis.expectations import check_expectations, expected_coverage
 from ..errors import Diagnostic, RuleBaseError, render
 from ..lint.linter import LintOptions, lint_text, rule_files
@@ -121,8 +127,12 @@ def _coverage_results(rb: RuleBase, source: str, coverage: dict[str, Coverage],
     for name, worst in coverage.items():
         span = rb.output(name).span
         gap = gaps.get((span.line, span.column))
+        intent = gap_intent(rb.output(name))
         if gap is not None:
             text = render(gap, source, context=not args.no_source)
+        elif worst.below(threshold) and intent is not None:
+            text = (f"{span}: ok: coverage of '{name}' is {worst.minimum:.3g}, below {whose} "
+                    f"{threshold:g}, as declared: {intent}")
         elif worst.below(threshold):
             text = (f"{span}: suppressed: coverage of '{name}' is {worst.minimum:.3g}, below "
                     f"{whose} {threshold:g}, by design ('# noqa: FR310')")

@@ -8,7 +8,7 @@ from collections.abc import Iterator
 import numpy as np
 
 from .. import model as m
-from ..analysis.coverage import coverage_by_output, point_text
+from ..analysis.coverage import coverage_by_output, gap_intent, point_text
 from ..analysis.expectations import expected_coverage
 from ..engine.membership import FAMILIES, FloatArray
 from ..errors import Severity, Span
@@ -31,7 +31,9 @@ def coverage_gap(ctx: LintContext) -> Iterator[Finding]:
     ``--samples`` allows, its vertices, and random points) and the weakest point is reported.
     Add rules for that region, or state the coverage the rule base is meant to have with
     ``expect coverage >= t``; if the gap is by design, say why beside ``# noqa: FR310`` on the
-    output's line.
+    output's line. An output that declares what a gap means is not reported: ``hold`` (the last
+    value), ``default nan`` (no value there), or a ``weighted_sum`` whose default is 0, its
+    empty sum (where no rule fires, nothing is added).
     """
     rb = ctx.rb
     stated = expected_coverage(rb)
@@ -40,7 +42,7 @@ def coverage_gap(ctx: LintContext) -> Iterator[Finding]:
              else f"the threshold {threshold:g}")
     for name, worst in coverage_by_output(rb, ctx.options.samples).items():
         output = rb.output(name)
-        if worst.below(threshold):
+        if worst.below(threshold) and gap_intent(output) is None:
             where = point_text(rb, worst.point)
             fires = (f"no rule for '{output.name}' fires" if worst.minimum == 0 else
                      f"the strongest rule for '{output.name}' fires at only {worst.minimum:.3g}")

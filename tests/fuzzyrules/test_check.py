@@ -58,7 +58,7 @@ f.rules:14:1: FR320 expectation failed: coverage = 0 is not >= 0.5
 """
 
 GAP = ("input x on [0, 1]:\n    high = ramp(0.5, 1)\n"
-       "output y : weighted_sum, default 0{noqa}\nif x is high then y = 1\n")
+       "output y : weighted_sum, default 0.5{noqa}\nif x is high then y = 1\n")
 
 
 def cli(*argv: str) -> tuple[int, str, str]:
@@ -161,3 +161,11 @@ def test_fr320_is_a_check_code() -> None:
 ])
 def test_check_usage_errors(argv: list[str], message: str) -> None:
     assert cli(*argv) == (2, "", f"fuzzyrules check: error: {message}\n")
+
+
+def test_a_gap_the_output_declares_is_ok_and_says_why(tmp_path: Path) -> None:
+    path = tmp_path / "gap.rules"
+    path.write_text(GAP.format(noqa="").replace("default 0.5", "default 0"), "utf-8")
+    assert cli(str(path))[:2] == (
+        0, f"{path}:3:8: ok: coverage of 'y' is 0, below the threshold 0.01, as declared: a "
+           "weighted_sum adds nothing there and its default is that empty sum, 0\n")

@@ -102,7 +102,7 @@ def test_the_shipped_rule_bases_lint_clean() -> None:
 
 
 @pytest.mark.parametrize(("name", "codes"), [
-    ("reward", ["FR311"]), ("heading", ["FR310"]), ("linguistic", ["FR310", "FR310"])])
+    ("reward", ["FR311"]), ("heading", ["FR310"])])
 def test_each_noqa_of_the_shipped_rule_bases_is_needed(name: str, codes: list[str]) -> None:
     text = (RULEBASES / f"{name}.rules").read_text("utf-8")
     assert [d.code for d in lint_text(text.replace("# noqa", "# (no)"))] == codes
@@ -199,7 +199,7 @@ def test_table_labels_count_as_uses_of_their_constants() -> None:
 
 def test_coverage_is_per_output_and_follows_the_stated_threshold() -> None:
     text = (LEVEL + "input x : level\noutput y : weighted_average, default 0\n"
-            "output w : weighted_sum, default 0\n"
+            "output w : weighted_sum, default 1\n"
             "if x is low then y = 0\nif x is high then y = 1\nif x is high then w = 1\n")
     check(text, "6:8: FR310 coverage gap: no rule for 'w' fires at x=0, below the threshold 0.01")
     check(text + "expect coverage >= 0\n")
@@ -207,6 +207,18 @@ def test_coverage_is_per_output_and_follows_the_stated_threshold() -> None:
                 "below the threshold 0.6",
           "6:8: FR310 coverage gap: no rule for 'w' fires at x=0, below the threshold 0.6",
           coverage_threshold=0.6)
+
+
+@pytest.mark.parametrize("declared", ["weighted_sum, default 0", "weighted_average, default nan",
+                                      "weighted_average, default 0, hold"])
+def test_an_output_that_declares_what_a_gap_means_has_no_coverage_finding(
+        declared: str) -> None:
+    # no rule fires at x = 0, where the declaration says what the output is
+    text = LEVEL + f"input x : level\noutput w : {declared}\nif x is high then w = 1\n"
+    check(text, select=("FR3",))
+    check(text.replace(declared, "weighted_sum, default 0.5"),
+          "5:8: FR310 coverage gap: no rule for 'w' fires at x=0, below the threshold 0.01",
+          select=("FR3",))
 
 
 def test_epsilon_completeness_and_similarity_of_inline_terms() -> None:
