@@ -74,6 +74,8 @@ CODES: dict[str, Code] = {
         ("FR310", "coverage-gap", "points of the domain where no rule for an output fires enough"),
         ("FR311", "not-epsilon-complete", "a stretch of a universe where no term reaches epsilon"),
         ("FR312", "indistinguishable-terms", "two terms of a set that nearly coincide"),
+        ("FR313", "formula-can-fail", "a formula consequent with no value where its rule "
+                                      "fires"),
         ("FR401", "duplicate-rule", "a rule that repeats another"),
         ("FR402", "conflicting-rules", "two rules with the same condition and different values"),
         ("FR403", "subsumed-rule", "a rule whose condition only narrows another with the same "

@@ -8,14 +8,17 @@ from collections.abc import Iterator
 import numpy as np
 
 from .. import model as m
-from ..analysis.coverage import coverage_by_output, gap_intent, point_text
+from ..analysis.coverage import checked_points, coverage_by_output, gap_intent, point_text
 from ..analysis.expectations import expected_coverage
+from ..engine.formulas import compile_formula
 from ..engine.membership import FAMILIES, FloatArray
+from ..engine.strengths import GeneralLayer
 from ..errors import Severity, Span
 from ..language import tree as t
+from ..language.arithmetic import ExprError
 from .check import Finding, LintContext, check
 
-__all__ = ["coverage_gap", "indistinguishable_terms", "not_epsilon_complete"]
+__all__ = ["coverage_gap", "formula_can_fail", "indistinguishable_terms", "not_epsilon_complete"]
 
 _UNIVERSE_SAMPLES = 1001
 
@@ -47,6 +50,45 @@ def coverage_gap(ctx: LintContext) -> Iterator[Finding]:
             fires = (f"no rule for '{output.name}' fires" if worst.minimum == 0 else
                      f"the strongest rule for '{output.name}' fires at only {worst.minimum:.3g}")
             yield Finding(output.span, f"coverage gap: {fires} at {where}, below {limit}")
+
+
+@check("FR313", "formula-can-fail", severity=Severity.WARNING)
+def formula_can_fail(ctx: LintContext) -> Iterator[Finding]:
+    """A nonlinear consequent with no value somewhere its rule fires: ``sqrt(x - 0.5)`` below
+    0.5, ``log(x)`` at 0, ``1 / x`` at 0.
+
+    There the output has no value and evaluation raises FR304 (unless the output declares
+    ``default nan``). The domain is sampled as for FR310, and one of the points where it
+    fails is reported, from the middle of the list rather than its rounded edge.
+    Keep the argument in range, e.g. ``sqrt(max(x - 0.5, 0))``, or let the rule fire only
+    where the formula holds. A formula that reads an earlier output is checked at call time
+    only.
+    """
+    rb = ctx.rb
+    formulas = [(k, rule, a) for k, rule in enumerate(rb.rules) for a in rule.consequents
+                if a.value is None and a.expr is not None]
+    if not formulas:
+        return
+    points = checked_points(rb, ctx.options.samples)
+    fires = GeneralLayer(rb).degrees(points) * np.array([r.weight for r in rb.rules])[:, None]
+    rows = {v.name: i for i, v in enumerate(rb.inputs)}
+    constants = {c.name: c.value for c in rb.constants}
+    shapes = {s.name: s.shape for s in rb.arrays}
+    for k, rule, a in formulas:
+        assert a.expr is not None
+        try:
+            formula = compile_formula(a.expr, constants, rows, shapes, ())
+        except ExprError:  # it reads an earlier output
+            continue
+        with np.errstate(all="ignore"):
+            values = np.broadcast_to(formula(points, {}), points.shape[1:])
+        bad = np.flatnonzero(~np.isfinite(values) & (np.nan_to_num(fires[k]) > 0))
+        if len(bad):
+            j = int(bad[len(bad) // 2])  # inside the region, not at its rounded edge
+            where = point_text(rb, {v.name: float(points[i, j]) for i, v in enumerate(rb.inputs)})
+            yield Finding(a.span, f"the formula for '{a.output}' in {rule.label} has no value "
+                          f"at {where}, where the rule fires (FR304 when evaluated there); keep "
+                          f"its argument in range, e.g. max(..., 0) inside sqrt or log")
 
 
 def _input_term_sets(ctx: LintContext) -> Iterator[tuple[str, Span, m.Universe,

@@ -26,6 +26,7 @@ ALL: tuple[Check, ...] = (
     coverage.coverage_gap,
     coverage.not_epsilon_complete,
     coverage.indistinguishable_terms,
+    coverage.formula_can_fail,
 )
 
 

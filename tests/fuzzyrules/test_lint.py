@@ -460,3 +460,18 @@ def test_a_noqa_code_that_names_no_code_is_reported(comment: str, reported: list
     # the comment starts at column 34, after the 31 characters of the rule and two spaces
     assert all((d.line, d.column) == (6, 34 + comment.index(c))
                for d, c in zip(found, reported, strict=True))
+
+
+@pytest.mark.parametrize(("formula", "fails"), [
+    ("sqrt(x - 0.5)", True),           # no root below 0.5, where 'high' fires from 0 on
+    ("sqrt(max(x - 0.5, 0))", False),  # the hint's fix
+    ("log(x)", False),                 # -inf only at x = 0, where 'high' is 0: never used
+    ("log(x - 0.5)", True),            # no value below 0.5, where 'high' fires
+    ("1 / (x - 2)", False),            # its pole lies outside the universe
+])
+def test_a_formula_without_a_value_where_its_rule_fires_is_found(formula: str,
+                                                                 fails: bool) -> None:
+    text = LEVEL + f"input x : level\noutput y : weighted_average, default 0\n" \
+                   f"if x is low then y = 0\nif x is high then y = {formula}\n"
+    found = [d for d in lint_text(text, options=LintOptions(select=("FR313",)))]
+    assert bool(found) == fails, found
