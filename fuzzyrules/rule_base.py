@@ -52,9 +52,10 @@ class RuleBase:
                 return block.conjunction, block.disjunction
         return self.conjunction, self.disjunction
 
-    def compile(self) -> Engine:
-        """An immutable, thread-safe `Engine` evaluating this rule base on numpy arrays."""
-        return Engine(self)
+    def compile(self, backend: str = "auto", threads: int | None = None) -> Engine:
+        """A thread-safe `Engine` evaluating this rule base on numbers and numpy arrays;
+        ``backend`` "auto", "numpy" or "numba", ``threads`` as `Engine` takes them."""
+        return Engine(self, backend, threads)
 
     def __str__(self) -> str:
         """The rule base as canonical rule text (`language.printer.dumps`)."""

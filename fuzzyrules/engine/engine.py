@@ -5,6 +5,11 @@ from one of two layers (see `strengths`): a product of Gaussians is the exponent
 quadratic form, so such a layer is one matrix product and one ``exp``; anything else is
 evaluated rule by rule. `consequents` turns strengths into outputs, mostly in one more
 matrix product.
+
+`backend.Accelerator` adds generated code (see `codegen`): a Python point path for scalar
+calls and, with numba, a fused batch kernel. Both give the numpy path's numbers; whenever the
+generated code cannot decide a point (bad input, no rule fired), the numpy path runs instead
+and raises its own error.
 """
 
 from __future__ import annotations
@@ -20,6 +25,7 @@ import numpy.typing as npt
 from ..errors import InputError
 from ..language.arithmetic import did_you_mean
 from ..model import Rule
+from .backend import Accelerator
 from .consequents import Consequents, OutputPlan
 from .membership import FloatArray
 from .strengths import GeneralLayer, Layer, choose_layer
@@ -49,7 +55,11 @@ class _Argument:
 class Engine:
     """A compiled rule base. Immutable and free of evaluation state, so threads may share it."""
 
-    def __init__(self, rule_base: RuleBase) -> None:
+    def __init__(self, rule_base: RuleBase, backend: str = "auto",
+                 threads: int | None = None) -> None:
+        """``backend``: "auto", "numpy" or "numba" (`backend` module); ``threads``: most
+        threads a numba batch is split across (default: every core; batches under
+        `backend.THREAD_POINTS` points per thread stay on one)."""
         self.rule_base = rule_base
         self._scalars = tuple(v.name for v in rule_base.inputs)
         self._arguments = _arguments(rule_base)
@@ -73,6 +83,8 @@ class Engine:
         self._general = GeneralLayer(rule_base)
         self._weights = np.array([r.weight for r in rule_base.rules])
         self._simple = self._plain and self._consequents.simple
+        self._accelerator = Accelerator(rule_base, self._consequents, backend, threads,
+                                        self._plain, self._repair, self._no_fire)
 
     @property
     def inputs(self) -> tuple[str, ...]:
@@ -89,10 +101,16 @@ class Engine:
         """Which strength layer was compiled: ``"gaussian-product"`` or ``"general"``."""
         return self._layer.name
 
+    @property
+    def backend(self) -> str:
+        """What evaluates batches now: ``"numba"`` or ``"numpy"``."""
+        return self._accelerator.name
+
     def __repr__(self) -> str:
         name = self.rule_base.name or self.rule_base.path
         return (f"<Engine {name}: {len(self._inputs)} inputs, {len(self._outputs)} "
-                f"outputs, {len(self.rule_base.rules)} rules, {self.layer} layer>")
+                f"outputs, {len(self.rule_base.rules)} rules, {self.layer} layer, "
+                f"{self.backend} backend>")
 
     # --- evaluation --------------------------------------------------------------------
 
@@ -105,11 +123,19 @@ class Engine:
     def evaluate(self, **inputs: npt.ArrayLike
                  ) -> dict[str, float] | dict[str, float | FloatArray]:
         """Outputs by name: floats for scalar inputs, else arrays of the broadcast shape."""
+        point = self._accelerator.point
+        if point is not None:
+            found = point(inputs)
+            if found is not None:
+                return found
         values = self._ordered(inputs)
         if self._simple and all(isinstance(v, _SCALAR_TYPES) for v in values):
             return self._evaluate_point([float(v) for v in values])
         buffer, shape = self._matrix(values)
         n = buffer.shape[1]
+        compiled = self._accelerator.run(buffer)
+        if compiled is not None:
+            return _by_name(self._outputs, compiled, shape)
         carry: dict[str, float] = {}
         if n <= BLOCK:
             results = self._block(buffer, 0, shape, carry)
@@ -119,11 +145,7 @@ class Engine:
                 part = self._block(buffer[:, start:start + BLOCK], start, shape, carry)
                 for out, values_ in zip(results, part, strict=True):
                     out[start:start + BLOCK] = values_
-        if not shape:
-            return {name: float(results[j][0]) for j, name in enumerate(self._outputs)}
-        arrays: dict[str, float | FloatArray] = {
-            name: results[j].reshape(shape) for j, name in enumerate(self._outputs)}
-        return arrays
+        return _by_name(self._outputs, results, shape)
 
     def _ordered(self, inputs: Mapping[str, Any]) -> list[Any]:
         index = self._index
@@ -145,6 +167,9 @@ class Engine:
                 x[i] = self._repair(i, v)
         columns = (self._consequents.matrix @ self._layer.point(x)).tolist()
         return {o.name: self._point_output(o, columns, x) for o in self._consequents.outputs}
+
+    def _no_fire(self, k: int, x: tuple[float, ...]) -> None:
+        self._consequents.no_fire(self._outputs[k], np.array(x))
 
     def _repair(self, i: int, v: float) -> float:
         if not math.isfinite(v):
@@ -305,6 +330,13 @@ class Explanation:
         """Rules whose strength exceeds ``threshold`` (scalar evaluations), strongest first."""
         chosen = [a for a in self.rules if float(np.max(a.strength)) > threshold]
         return sorted(chosen, key=lambda a: -float(np.max(a.strength)))
+
+
+def _by_name(names: tuple[str, ...], results: list[FloatArray], shape: tuple[int, ...]
+             ) -> dict[str, float | FloatArray]:
+    if not shape:
+        return {name: float(results[j][0]) for j, name in enumerate(names)}
+    return {name: results[j].reshape(shape) for j, name in enumerate(names)}
 
 
 def _names(names: Any) -> str:

@@ -1,0 +1,125 @@
+"""Which backend evaluates an engine's points, and splitting large batches across threads.
+
+``numpy`` is always there; ``numba`` compiles the generated kernel; ``auto`` starts on numpy
+(plus the generated Python point path) and switches to numba, when it is installed, once the
+engine has evaluated `AUTO_POINTS` points in batches: a short-lived engine never pays the JIT,
+a busy one pays it once per machine (the cache is on disk). A rule base the generated code
+cannot express stays on numpy under ``auto`` and is refused under ``numba``.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from typing import TYPE_CHECKING, Any, Literal
+
+import numpy as np
+
+from .codegen import Source, Unsupported, generate
+from .compiled import PointFn, numba_available, numba_module, point_function, python_core
+from .consequents import Consequents
+from .membership import FloatArray
+
+if TYPE_CHECKING:
+    from ..rule_base import RuleBase
+
+__all__ = ["AUTO_POINTS", "BACKENDS", "THREAD_POINTS", "Accelerator", "BackendError"]
+
+Backend = Literal["auto", "numpy", "numba"]
+BACKENDS = ("auto", "numpy", "numba")
+AUTO_POINTS = 100_000  # batch points after which `auto` compiles with numba
+THREAD_POINTS = 65_536  # fewest points per thread: below it a thread costs more than it saves
+
+_pool: ThreadPoolExecutor | None = None
+_pool_lock = threading.Lock()
+
+
+class BackendError(ValueError):
+    """An unknown backend, or ``numba`` asked for where it cannot be used."""
+
+
+def _threads() -> ThreadPoolExecutor:
+    global _pool
+    with _pool_lock:
+        if _pool is None:
+            _pool = ThreadPoolExecutor(max_workers=os.cpu_count() or 1,
+                                       thread_name_prefix="fuzzyrules")
+        return _pool
+
+
+class Accelerator:
+    """The generated callables of one engine; the switch to numba is its only state."""
+
+    def __init__(self, rb: RuleBase, consequents: Consequents, backend: str,
+                 threads: int | None, plain: bool, repair: Callable[[int, float], float],
+                 no_fire: Callable[[int, tuple[float, ...]], None]) -> None:
+        if backend not in BACKENDS:
+            raise BackendError(f"unknown backend {backend!r}; choose one of "
+                               f"{', '.join(map(repr, BACKENDS))}")
+        if threads is not None and threads < 1:
+            raise BackendError(f"threads must be at least 1, found {threads}")
+        self.threads = threads or os.cpu_count() or 1
+        self._names = tuple(v.name for v in rb.inputs) if plain else None
+        self._repair, self._no_fire = repair, no_fire
+        self._seen = 0
+        self._lock = threading.Lock()
+        self.kernel: Callable[..., int] | None = None
+        self.source: Source | None = None
+        try:
+            self.source = generate(rb, consequents)
+        except Unsupported as e:
+            if backend == "numba":
+                raise BackendError(f"backend 'numba' cannot compile this rule base: it uses "
+                                   f"{e}, which only the numpy backend evaluates") from None
+        self._auto = backend == "auto" and self.source is not None
+        if backend == "numba" and not numba_available():
+            raise BackendError("backend 'numba' needs numba: pip install 'fuzzyrules[fast]'")
+        self.point = self._point(python_core(self.source)) if self.source else None
+        if backend == "numba":
+            self._load()
+
+    @property
+    def name(self) -> str:
+        return "numba" if self.kernel is not None else "numpy"
+
+    def _point(self, core: Callable[..., Any]) -> PointFn | None:
+        if self.source is None or self._names is None:
+            return None
+        return point_function(self.source, self._names, core, self._repair, self._no_fire)
+
+    def _load(self) -> None:
+        assert self.source is not None
+        module = numba_module(self.source)
+        self.point = self._point(module.core) or self.point
+        self.kernel = module.kernel
+
+    def _kernel(self, n: int) -> Callable[..., int] | None:
+        if self.kernel is None and self._auto:
+            with self._lock:
+                self._seen += n
+                if self._seen >= AUTO_POINTS and self.kernel is None:
+                    self._auto = numba_available()
+                    if self._auto:
+                        self._load()
+        return self.kernel
+
+    def run(self, rows: FloatArray) -> list[FloatArray] | None:
+        """Every output over the points of ``rows`` (inputs, points), or None when the kernel
+        is not (yet) in use or some point needs the numpy path's error."""
+        n = rows.shape[1]
+        kernel = self._kernel(n)
+        if kernel is None:
+            return None
+        assert self.source is not None
+        outs = [np.empty(n) for _ in self.source.outputs]
+        arrays = [*rows[:self.source.inputs], *outs]
+        parts = min(self.threads, n // THREAD_POINTS)
+        if parts < 2:
+            bad = kernel(*arrays, 0, n)
+        else:
+            edges = [n * p // parts for p in range(parts + 1)]
+            bad = sum(_threads().map(lambda p: kernel(*arrays, edges[p], edges[p + 1]),
+                                     range(parts)))
+        return None if bad else outs

@@ -1,0 +1,152 @@
+"""Turn generated source into callables: plain Python always, numba when it is installed.
+
+The Python module serves scalar calls of the numpy backend; the numba module adds the batch
+kernel. Numba's ``cache=True`` needs a real file, so the numba module is written to the cache
+directory (``$FUZZYRULES_CACHE``, else ``$XDG_CACHE_HOME/fuzzyrules``, else
+``~/.cache/fuzzyrules``) under the hash of its source: each rule base is JIT-compiled once per
+machine, and later processes load the machine code from numba's cache beside the file.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import sys
+import tempfile
+import threading
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+import numpy as np
+
+from .codegen import Source, finish_lines
+from .scalar_forms import literal
+
+__all__ = ["PointFn", "cache_dir", "numba_available", "numba_module", "point_function",
+           "python_core"]
+
+PointFn = Callable[[Mapping[str, Any]], "dict[str, float] | None"]
+_SCALARS = (float, int, np.floating, np.integer)
+
+_PYTHON_HEADER = """from math import exp, sqrt, pow
+INF = float("inf")
+NAN = float("nan")
+
+
+def core_jit(f):
+    return f"""
+
+# error_model="numpy": a division by zero gives inf or NaN as in numpy, never an exception
+_NUMBA_HEADER = """from math import exp, sqrt, pow
+from numba import njit
+INF = float("inf")
+NAN = float("nan")
+core_jit = njit(cache=True, nogil=True, error_model="numpy")
+kernel_jit = njit(cache=True, nogil=True, error_model="numpy")"""
+
+_modules: dict[str, ModuleType] = {}
+_lock = threading.Lock()
+
+
+def numba_available() -> bool:
+    return importlib.util.find_spec("numba") is not None
+
+
+def cache_dir() -> Path:
+    """Where generated numba modules and their machine code are kept."""
+    explicit = os.environ.get("FUZZYRULES_CACHE")
+    if explicit:
+        return Path(explicit)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "fuzzyrules"
+
+
+def python_core(source: Source) -> Callable[..., tuple[float, ...]]:
+    """``core`` as plain Python, compiled by ``exec`` (milliseconds, nothing written)."""
+    namespace: dict[str, Any] = {}
+    code = compile(source.module(_PYTHON_HEADER, kernel=False), f"<fuzzyrules {source.key}>",
+                   "exec")
+    exec(code, namespace)
+    core: Callable[..., tuple[float, ...]] = namespace["core"]
+    return core
+
+
+def numba_module(source: Source) -> ModuleType:
+    """The numba-compiled ``core`` and ``kernel`` of ``source``, from the disk cache if there."""
+    key = source.key
+    with _lock:
+        if key not in _modules:
+            _modules[key] = _import(_write(source.module(_NUMBA_HEADER), key), key)
+        return _modules[key]
+
+
+def _write(text: str, key: str) -> Path:
+    """The module file, written atomically; a temporary directory if the cache is read-only."""
+    for folder in (cache_dir(), Path(tempfile.gettempdir()) / f"fuzzyrules-{os.getuid()}"):
+        path = folder / f"rules_{key}.py"
+        try:
+            if path.exists() and path.read_text() == text:
+                return path
+            folder.mkdir(parents=True, exist_ok=True)
+            fd, temporary = tempfile.mkstemp(dir=folder, suffix=".tmp")
+            with os.fdopen(fd, "w") as f:
+                f.write(text)
+            os.replace(temporary, path)
+            return path
+        except OSError:
+            continue
+    raise OSError("no writable directory for the compiled rule base; set FUZZYRULES_CACHE")
+
+
+def _import(path: Path, key: str) -> ModuleType:
+    name = f"fuzzyrules_rules_{key}"
+    spec = importlib.util.spec_from_file_location(name, path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # numba's cache finds the module's globals by its name
+    spec.loader.exec_module(module)
+    return module
+
+
+def _as_float(v: object) -> float | None:
+    """A number or a 0-d real array as a float (one point either way), else None."""
+    if isinstance(v, _SCALARS):
+        return float(v)
+    if isinstance(v, np.ndarray) and v.ndim == 0 and v.dtype.kind in "iuf":
+        return float(v)
+    return None
+
+
+def point_function(source: Source, names: tuple[str, ...], core: Callable[..., Any],
+                   repair: Callable[[int, float], float],
+                   no_fire: Callable[[int, tuple[float, ...]], None]) -> PointFn:
+    """``point(inputs) -> outputs | None``: one point from keyword values, or None when the
+    values are not all plain numbers or the arithmetic raised, so the caller takes the array
+    path (which raises the proper error, or gives numpy's inf and NaN)."""
+    xs = [f"x{i}" for i in range(len(names))]
+    tup = "".join(f"{x}, " for x in xs)
+    lines = ["def point(kw):", f"    if len(kw) != {len(names)}:", "        return None"]
+    if names:
+        lines += ["    try:", *(f"        {x} = kw[{n!r}]" for x, n in zip(xs, names, strict=True)),
+                  "    except KeyError:", "        return None",
+                  f"    if {' or '.join(f'type({x}) is not float' for x in xs)}:",
+                  *(f"        {x} = as_float({x})" for x in xs),
+                  f"        if {' or '.join(f'{x} is None' for x in xs)}:",
+                  "            return None"]
+    for i, x in enumerate(xs):
+        low, high = literal(source.low[i]), literal(source.high[i])
+        lines += [f"    if not ({low} <= {x} <= {high}):", f"        {x} = repair({i}, {x})"]
+    nd = "".join(f"n{k}, d{k}, " for k in range(len(source.outputs)))
+    lines += ["    try:", f"        ({nd}) = core({tup})",
+              "    except (ArithmeticError, ValueError):", "        return None"]
+    for k, out in enumerate(source.outputs):
+        lines += [f"    {s}" for s in finish_lines(k, out, f"v{k}", f"no_fire({k}, ({tup}))")]
+    items = ", ".join(f"{o.name!r}: v{k}" for k, o in enumerate(source.outputs))
+    lines.append(f"    return {{{items}}}")
+    namespace: dict[str, Any] = {"core": core, "repair": repair, "no_fire": no_fire,
+                                 "as_float": _as_float, "NAN": float("nan"), "INF": float("inf")}
+    exec(compile("\n".join(lines), "<fuzzyrules point>", "exec"), namespace)
+    point: PointFn = namespace["point"]
+    return point

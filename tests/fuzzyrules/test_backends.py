@@ -1,0 +1,167 @@
+"""The generated paths (Python point path, numba kernel) give the numpy path's numbers and errors.
+
+Equality is to 1e-12 relative to the largest output of the batch: an output near zero is a
+difference of weighted terms, and its own relative error is that of the terms, not 1e-12.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import fuzzyrules
+from fuzzyrules.engine import backend as backend_module
+from fuzzyrules.engine.backend import BackendError
+from fuzzyrules.errors import InputError
+from tests.fuzzyrules.random_systems import System, systems
+
+ROOT = Path(__file__).resolve().parents[2]
+HAS_NUMBA = importlib.util.find_spec("numba") is not None
+needs_numba = pytest.mark.skipif(not HAS_NUMBA, reason="numba is not installed")
+BACKENDS = ["numpy", pytest.param("numba", marks=needs_numba)]
+
+
+def _close(got: dict[str, object], want: dict[str, object]) -> None:
+    assert got.keys() == want.keys()
+    for name, value in want.items():
+        expected = np.asarray(value, dtype=float)
+        scale = float(np.abs(expected[np.isfinite(expected)]).max(initial=1.0))
+        np.testing.assert_allclose(np.asarray(got[name], dtype=float), expected, rtol=1e-12,
+                                   atol=1e-12 * scale, equal_nan=True, err_msg=name)
+
+
+def _points(system: System, seed: int, n: int) -> dict[str, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    found = {}
+    for name, (lo, hi) in system.universes.items():
+        span = hi - lo
+        x = rng.uniform(lo - 0.1 * span, hi + 0.1 * span, n)  # a few beyond: clipped
+        x[: n // 8] = rng.choice([lo, hi, 0.5 * (lo + hi)], n // 8)  # edges and peaks
+        found[name] = x
+    return found
+
+
+@settings(max_examples=40)
+@given(systems(), st.integers(0, 2**32 - 1))
+def test_point_path_agrees_with_numpy_on_random_systems(system: System, seed: int) -> None:
+    rb = fuzzyrules.loads(system.rules_text)
+    numpy_engine = rb.compile(backend="numpy")
+    points = _points(system, seed, 16)
+    for j in range(16):
+        point = {k: float(v[j]) for k, v in points.items()}
+        want = {k: np.asarray(v) for k, v in numpy_engine.evaluate(
+            **{k: np.array([v]) for k, v in point.items()}).items()}
+        got = numpy_engine.evaluate(**point)
+        assert all(isinstance(v, float) for v in got.values())
+        _close({k: np.asarray([v]) for k, v in got.items()}, want)
+
+
+@needs_numba
+@settings(max_examples=25, deadline=None)
+@given(systems(), st.integers(0, 2**32 - 1))
+def test_numba_kernel_agrees_with_numpy_on_random_systems(system: System, seed: int) -> None:
+    rb = fuzzyrules.loads(system.rules_text)
+    try:
+        compiled = rb.compile(backend="numba")
+    except BackendError as e:
+        assert "only the numpy backend" in str(e)  # e.g. piecewise terms
+        return
+    points = _points(system, seed, 300)
+    _close(compiled.evaluate(**points), rb.compile(backend="numpy").evaluate(**points))
+    one = {k: float(v[0]) for k, v in points.items()}
+    _close(compiled.evaluate(**one), rb.compile(backend="numpy").evaluate(**one))
+
+
+NO_DEFAULT = """input x on [0, 10]:
+    low = triangle(0, 2, 4)
+    high = triangle(6, 8, 10)
+output y : weighted_average{default}
+and = min
+if x is low then y = x
+if x is high then y = 2 * x - 1 with 0.5
+"""
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_no_rule_fired_is_fr301_or_the_default_on_every_path(backend: str) -> None:
+    engine = fuzzyrules.loads(NO_DEFAULT.format(default="")).compile(backend=backend)
+    reference = fuzzyrules.loads(NO_DEFAULT.format(default="")).compile(backend="numpy")
+    for x in (5.0, np.array([1.0, 5.0]), np.full(3000, 5.0)):
+        with pytest.raises(InputError, match="FR301") as got:
+            engine.evaluate(x=x)
+        with pytest.raises(InputError) as want:
+            reference.evaluate(x=x)
+        assert str(got.value) == str(want.value)
+    for default in ("nan", "-1"):
+        text = NO_DEFAULT.format(default=f", default {default}")
+        x = np.linspace(-1.0, 11.0, 4001)
+        _close(fuzzyrules.loads(text).compile(backend=backend).evaluate(x=x),
+               fuzzyrules.loads(text).compile(backend="numpy").evaluate(x=x))
+        assert np.isnan(fuzzyrules.loads(text).compile(backend=backend).evaluate(x=5.0)["y"]) \
+            == (default == "nan")
+
+
+OUTSIDE = """input x on [0, 10]{policy}:
+    mid = gaussian(5, 3)
+output y : weighted_sum
+if x is mid then y = x
+"""
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("policy", ["", ", outside clip", ", outside error", ", outside allow"])
+def test_outside_policies_and_bad_inputs_match_numpy(backend: str, policy: str) -> None:
+    text = OUTSIDE.format(policy=policy)
+    engine, reference = (fuzzyrules.loads(text).compile(backend=b) for b in (backend, "numpy"))
+    for x in (12.0, -3, np.array([1.0, 12.0]), np.linspace(-5, 15, 2000), float("nan"),
+              np.array([1.0, np.inf]), 7, np.float32(3.5)):
+        try:
+            want = reference.evaluate(x=x)
+        except InputError as e:
+            with pytest.raises(InputError) as got:
+                engine.evaluate(x=x)
+            assert str(got.value) == str(e)
+            continue
+        _close(engine.evaluate(x=x), want)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_input_arrays_and_shipped_rule_bases_match_numpy(backend: str) -> None:
+    rng = np.random.default_rng(1)
+    for path in sorted((ROOT / "robot" / "rulebases").glob("*.rules")):
+        rb = fuzzyrules.load(path)
+        engine, reference = rb.compile(backend=backend), rb.compile(backend="numpy")
+        inputs = {name: rng.uniform(0, 1, (7, *shape)) for name, shape in
+                  engine.input_shapes.items()}
+        _close(engine.evaluate(**inputs), reference.evaluate(**inputs))
+
+
+def test_a_backend_is_chosen_by_name_and_numba_refuses_what_it_cannot_compile() -> None:
+    rb = fuzzyrules.loads("input x on [0, 1]:\n    t = piecewise((0, 0), (1, 1))\n"
+                          "output y : weighted_average, default 0, hold\nif x is t then y = x\n")
+    with pytest.raises(BackendError, match="unknown backend 'fast'"):
+        rb.compile(backend="fast")
+    with pytest.raises(BackendError, match="threads"):
+        rb.compile(threads=0)
+    assert rb.compile().backend == "numpy"  # auto falls back silently
+    if HAS_NUMBA:
+        with pytest.raises(BackendError, match="only the numpy backend"):
+            rb.compile(backend="numba")
+
+
+@needs_numba
+def test_auto_switches_to_numba_after_enough_points_and_threads_agree(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(backend_module, "AUTO_POINTS", 5000)
+    monkeypatch.setattr(backend_module, "THREAD_POINTS", 1000)
+    rb = fuzzyrules.load(ROOT / "robot" / "rulebases" / "reward.rules")
+    engine = rb.compile(threads=2)
+    x = {name: np.random.default_rng(2).uniform(0, 1, 6000) for name in engine.inputs}
+    first = engine.evaluate(**x)
+    assert engine.backend == "numba"
+    _close(engine.evaluate(**x), first)
