@@ -2,8 +2,9 @@
 
 The system: 4 inputs x 5 Gaussian terms, 34 product rules, weighted average (Table 5).
 Compared: fuzzyrules, pyfuzzylite 8.0.6, simpful 2.12 and a hand-written numpy expression
-of the same system. Prints a markdown report; run with ``make bench`` or
-``python bench/engine.py [--quick]``.
+of the same system; then the shape matrix of `shapes` (numpy and numba backends beside
+pyfuzzylite, and the reward's hand-written fused numba loop). Prints a markdown report; run
+with ``make bench`` or ``python bench/engine.py [--quick]``.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+from shapes import matrix, reward_reference
 from timing import median_seconds
 
 import fuzzyrules
@@ -53,8 +55,8 @@ def fuzzylite_engine(rb: fuzzyrules.RuleBase) -> Callable[[np.ndarray], np.ndarr
     import fuzzylite as fl
 
     engine = fl.FllImporter().from_string(fll.dumps(rb))
-    variables = [engine.input_variable(n) for n in NAMES]
-    output = engine.output_variable("reward")
+    variables = [engine.input_variable(v.name) for v in rb.inputs]
+    output = engine.output_variable(rb.outputs[0].name)
 
     def evaluate(x: np.ndarray) -> np.ndarray:
         for v, values in zip(variables, x, strict=True):
@@ -173,7 +175,61 @@ def main() -> int:
           "throughput.")
     print(f"load + compile of reward.rules: {load_compile * 1e3:.1f} ms (median; the first call, "
           f"which also builds the parser, took {first_load * 1e3:.0f} ms).")
+    shape_matrix(scale, rep)
     return 0
+
+
+def _shape_row(name: str, rb: fuzzyrules.RuleBase, rng: np.random.Generator, scale: float,
+               rep: int) -> float:
+    """Print one shape's row; return the numba backend's µs per scalar call."""
+    engines = {b: rb.compile(backend=b, threads=1) for b in ("numpy", "numba")}
+    two = rb.compile(backend="numba", threads=2)
+    names = [v.name for v in rb.inputs]
+    lows = np.array([v.universe.low for v in rb.inputs])[:, None]
+    highs = np.array([v.universe.high for v in rb.inputs])[:, None]
+    x = lows + (highs - lows) * rng.uniform(size=(len(names), 100_000))
+    kw = dict(zip(names, x, strict=True))
+    point = {n: float(v[0]) for n, v in kw.items()}
+    out = rb.outputs[0].name
+    np.testing.assert_allclose(engines["numba"].evaluate(**kw)[out],
+                               engines["numpy"].evaluate(**kw)[out], rtol=1e-9, atol=1e-9)
+    calls = int(2000 * scale) or 1
+    row = [median_seconds(lambda e=e: e.evaluate(**point), repeat=rep, number=calls)
+           for e in engines.values()]
+    fl = fuzzylite_engine(rb)
+    fl_one = median_seconds(lambda: fl(x[:, :1]), repeat=3, number=max(1, calls // 50))
+    bulk = [median_seconds(lambda e=e: e.evaluate(**kw), repeat=max(3, rep // 2), number=1)
+            for e in (*engines.values(), two)]
+    fl_bulk = median_seconds(lambda: fl(x[:, :2000]), repeat=3, number=1) * 50
+    print(f"| {name} | {row[0] * 1e6:,.1f} | {row[1] * 1e6:,.1f} | {fl_one * 1e6:,.0f} | "
+          f"{1e5 / bulk[0]:,.0f} | {1e5 / bulk[1]:,.0f} | {1e5 / bulk[2]:,.0f} | "
+          f"{1e5 / fl_bulk:,.0f} | {fl_one / row[1]:,.0f}x | {fl_bulk / bulk[1]:,.1f}x |")
+    return row[1]
+
+
+def shape_matrix(scale: float, rep: int) -> None:
+    """One row per shape: µs per scalar call and points/s at 1e5 for each backend and tool."""
+    rng = np.random.default_rng(1)
+    print("\n| shape | numpy 1 pt µs | numba 1 pt µs | fuzzylite 1 pt µs | numpy 1e5 pts/s "
+          "| numba 1e5 pts/s | numba 2 threads | fuzzylite 1e5 pts/s | vs fuzzylite 1 pt "
+          "| vs fuzzylite 1e5 |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    one_point = {name: _shape_row(name, fuzzyrules.loads(text), rng, scale, rep)
+                 for name, text in matrix().items()}
+    reference = reward_reference()
+    x = np.random.default_rng(0).dirichlet(np.ones(4), size=100_000).T
+    ours = fuzzyrules.load(REWARD).compile(backend="numba", threads=1)
+    kw = dict(zip(NAMES, x, strict=True))
+    np.testing.assert_allclose(reference(x), ours.evaluate(**kw)["reward"], rtol=1e-9, atol=1e-9)
+    ref_one = median_seconds(lambda: reference(x[:, :1]), repeat=rep, number=int(2000 * scale))
+    ref_bulk = median_seconds(lambda: reference(x), repeat=rep, number=1)
+    our_bulk = median_seconds(lambda: ours.evaluate(**kw), repeat=rep, number=1)
+    print(f"\nReward, hand-written fused numba loop: {ref_one * 1e6:.2f} µs per call at 1 point, "
+          f"{1e5 / ref_bulk:,.0f} points/s at 1e5; the numba backend at 1e5 is "
+          f"{ref_bulk / our_bulk:.0%} of it.")
+    grid_min = one_point["grid (5 in x 3 terms, 243 rules, triangle, min)"]
+    grid_product = one_point["grid product (5 in x 3 terms, 243 rules, triangle)"]
+    print(f"min/max against product, 243-rule grid, 1 point: {grid_min / grid_product:.2f}x.")
 
 
 if __name__ == "__main__":
