@@ -24,6 +24,7 @@ from shapes import matrix, reward_reference
 from timing import median_seconds
 
 import fuzzyrules
+from fuzzyrules.engine.backend import NUMBA_RULES
 from fuzzyrules.formats import fll
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -181,9 +182,11 @@ def main() -> int:
 
 def _shape_row(name: str, rb: fuzzyrules.RuleBase, rng: np.random.Generator, scale: float,
                rep: int) -> float:
-    """Print one shape's row; return the numba backend's µs per scalar call."""
-    engines = {b: rb.compile(backend=b, threads=1) for b in ("numpy", "numba")}
-    two = rb.compile(backend="numba", threads=2)
+    """Print one shape's row; return the numba backend's µs per scalar call. Past
+    `NUMBA_RULES` the "numba" columns are the numpy backend, which `auto` uses there."""
+    fast = "numba" if len(rb.rules) <= NUMBA_RULES else "numpy"
+    engines = {"numpy": rb.compile(backend="numpy"), "numba": rb.compile(backend=fast, threads=1)}
+    two = rb.compile(backend=fast, threads=2)
     names = [v.name for v in rb.inputs]
     lows = np.array([v.universe.low for v in rb.inputs])[:, None]
     highs = np.array([v.universe.high for v in rb.inputs])[:, None]

@@ -25,11 +25,13 @@ from .membership import FloatArray
 if TYPE_CHECKING:
     from ..rule_base import RuleBase
 
-__all__ = ["AUTO_POINTS", "BACKENDS", "THREAD_POINTS", "Accelerator", "BackendError"]
+__all__ = ["AUTO_POINTS", "BACKENDS", "NUMBA_RULES", "THREAD_POINTS", "Accelerator", "BackendError"]
 
 Backend = Literal["auto", "numpy", "numba"]
 BACKENDS = ("auto", "numpy", "numba")
 AUTO_POINTS = 100_000  # batch points after which `auto` compiles with numba
+NUMBA_RULES = 300  # most rules numba compiles: on 1,000 rules of straight-line code its SSA
+# pass recurses past Python's limit after minutes, so larger rule bases stay on numpy
 THREAD_POINTS = 65_536  # fewest points per thread: below it a thread costs more than it saves
 
 _pool: ThreadPoolExecutor | None = None
@@ -73,7 +75,11 @@ class Accelerator:
             if backend == "numba":
                 raise BackendError(f"backend 'numba' cannot compile this rule base: it uses "
                                    f"{e}, which only the numpy backend evaluates") from None
-        self._auto = backend == "auto" and self.source is not None
+        small = len(rb.rules) <= NUMBA_RULES
+        self._auto = backend == "auto" and self.source is not None and small
+        if backend == "numba" and self.source is not None and not small:
+            raise BackendError(f"backend 'numba' compiles at most {NUMBA_RULES} rules; this "
+                               f"rule base has {len(rb.rules)}: use backend 'numpy' or 'auto'")
         if backend == "numba" and not numba_available():
             raise BackendError("backend 'numba' needs numba: pip install 'fuzzyrules[fast]'")
         self.point = self._point(python_core(self.source)) if self.source else None

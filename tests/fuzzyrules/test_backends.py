@@ -154,6 +154,18 @@ def test_a_backend_is_chosen_by_name_and_numba_refuses_what_it_cannot_compile() 
             rb.compile(backend="numba")
 
 
+def test_rule_bases_past_the_numba_limit_stay_on_numpy(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(backend_module, "NUMBA_RULES", 1)
+    monkeypatch.setattr(backend_module, "AUTO_POINTS", 10)
+    rb = fuzzyrules.loads(NO_DEFAULT.format(default=", default 0"))
+    with pytest.raises(BackendError, match="at most 1 rules"):
+        rb.compile(backend="numba")
+    engine = rb.compile()
+    engine.evaluate(x=np.linspace(0, 10, 100))
+    assert engine.backend == "numpy"
+    assert engine.evaluate(x=1.0)["y"] == pytest.approx(1.0)  # the Python point path still
+
+
 @needs_numba
 def test_auto_switches_to_numba_after_enough_points_and_threads_agree(
         monkeypatch: pytest.MonkeyPatch) -> None:
