@@ -44,7 +44,7 @@ FAILURE_ROOMS = ("u-trap", "narrow-door", "danger-series", "danger-or-detour", "
 # differ, so an addition cannot be left out of the ablation silently.
 ADDITIONS: dict[str, tuple[str, ...]] = {
     "virtual target": ("virtual_target",),
-    "sub-target search": ("subtarget_search",),
+    "sub-target search": ("subtarget_search", "free_floor", "danger_floor"),
     "stalled rules": ("reward", "stalled_horizon"),
     "split modes": ("split_modes",),
     "turn limit": ("max_turn", "careful"),
