@@ -49,14 +49,18 @@ class _Job:
     timeout: float | None
     configured: Configured = field(default_factory=Configured)  # its preset and knobs, if any
 
-    @property
-    def key(self) -> str:
-        """What defines this episode, hashed: rerunning the same key gives the same row."""
+    def identity(self) -> str:
+        """What defines this episode, hashed: its content, not how its files were named (a
+        scenario's or configuration's path), so the same episode has one key from any folder.
+        (Code is not part of it: after a change of planner code, run without --resume.)"""
         options = {k: v for k, v in dataclasses.asdict(self.options).items()
                    if k not in ("rulebases", "keep_stages", "gui")}
-        return episode_key({"scenario": dataclasses.asdict(self.scenario),
-                            "planner": self.planner, "configured": self.configured.metrics(),
-                            "rule_files": _rule_file_hashes(self), "options": options})
+        scenario = {k: v for k, v in dataclasses.asdict(self.scenario).items() if k != "source"}
+        configured = {k: v for k, v in self.configured.metrics().items()
+                      if k != "planner_config_file"}
+        return episode_key({"scenario": scenario, "planner": self.planner,
+                            "configured": configured, "rule_files": _rule_file_hashes(self),
+                            "options": options})
 
 
 def _rule_file_hashes(job: _Job) -> dict[str, str]:
@@ -175,14 +179,15 @@ def _locked(out: Path) -> Iterator[None]:
 
 def _bench(args: argparse.Namespace, jobs: list[_Job]) -> int:
     out = jobs[0].out
-    results = ResultsFile(out / "results.csv", resume=args.resume)
+    keys = {id(j): j.identity() for j in jobs}  # once: a file edited meanwhile changes no key
+    results = ResultsFile(out / "results.csv", keys.values(), resume=args.resume)
     try:
-        todo = [j for j in jobs if j.key not in results.done]
+        todo = [j for j in jobs if keys[id(j)] not in results.done]
         if args.resume:
             print(f"resuming: {len(jobs) - len(todo)} of {len(jobs)} episodes are in "
                   f"{results.path}", file=sys.stderr)
         if todo:
-            _run(args, todo, results)
+            _run(args, todo, results, keys)
     except KeyboardInterrupt:
         results.close()
         print(f"robot-nav bench: interrupted; {len(results.rows)} of {len(jobs)} episodes are "
@@ -193,13 +198,14 @@ def _bench(args: argparse.Namespace, jobs: list[_Job]) -> int:
     return _summarize(rows, out, args.planner)
 
 
-def _run(args: argparse.Namespace, jobs: list[_Job], results: ResultsFile) -> None:
+def _run(args: argparse.Namespace, jobs: list[_Job], results: ResultsFile,
+         keys: dict[int, str]) -> None:
     workers = worker_count(args.workers, len(jobs))
     print(f"{len(jobs)} episode{'s' if len(jobs) > 1 else ''} in {workers} worker "
           f"process{'es' if workers > 1 else ''}", file=sys.stderr)
     with Progress(len(jobs)) as progress:
         for job, row in run_jobs(jobs, workers):
-            results.append({**job.configured.metrics(), **row, "key": job.key})
+            results.append({**job.configured.metrics(), **row, "key": keys[id(job)]})
             progress.update(row["scenario"], row["planner"], row["error"])
 
 

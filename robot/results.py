@@ -55,9 +55,11 @@ def _typed(row: Mapping[str, str]) -> dict[str, Any]:
 
 
 def read_rows(path: Path) -> list[dict[str, Any]]:
-    """Every row of a bench's ``results.csv``, typed."""
+    """Every whole row of a bench's ``results.csv``, typed; a row cut off by a killed run (a
+    field missing) is left out, so its episode runs again."""
     with path.open(newline="") as f:
-        return [_typed(row) for row in csv.DictReader(f)]
+        return [_typed(row) for row in csv.DictReader(f)
+                if None not in row.values() and None not in row]
 
 
 def _sort_key(row: Mapping[str, Any]) -> tuple[str, str, str]:
@@ -66,12 +68,15 @@ def _sort_key(row: Mapping[str, Any]) -> tuple[str, str, str]:
 
 class ResultsFile:
     """``results.csv`` of one bench run; with ``resume``, the finished rows of an earlier run
-    are kept (failed rows are dropped, so their episodes run again)."""
+    of the same episodes are kept (failed rows are dropped, so their episodes run again)."""
 
-    def __init__(self, path: Path, *, resume: bool) -> None:
+    def __init__(self, path: Path, keys: Iterable[str], *, resume: bool) -> None:
+        """``keys``: the episodes of this run; an earlier row of another episode (another
+        rule file, planner or scenario) is dropped, not counted with this run's."""
         self.path = path
+        wanted = set(keys)
         earlier = read_rows(path) if resume and path.exists() else []
-        self.rows = [r for r in earlier if r.get("key") and not r.get("error")]
+        self.rows = [r for r in earlier if r.get("key") in wanted and not r.get("error")]
         self._write_all(self.rows)  # a fresh file, or the kept rows alone
         self._file: IO[str] = path.open("a", newline="")
         self._writer = csv.DictWriter(self._file, COLUMNS, extrasaction="ignore",

@@ -6,8 +6,10 @@ from __future__ import annotations
 import io
 import os
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
+import pytest
 from hypothesis import HealthCheck, settings
 
 from fuzzyrules.cli import main
@@ -24,6 +26,20 @@ settings.register_profile("ci", **_SIZED, derandomize=True, database=None, print
 settings.register_profile("thorough", max_examples=1000, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI")
                                                               else "dev"))
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _compiled_rule_bases_in_a_temporary_cache(
+        tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
+    """The numba backend caches each rule base it compiles; the suite's many random rule bases
+    go to a folder of the session, not the user's cache (subprocesses inherit it)."""
+    old = os.environ.get("FUZZYRULES_CACHE")
+    os.environ["FUZZYRULES_CACHE"] = str(tmp_path_factory.mktemp("fuzzyrules-cache"))
+    yield
+    if old is None:
+        del os.environ["FUZZYRULES_CACHE"]
+    else:
+        os.environ["FUZZYRULES_CACHE"] = old
 
 
 def run_cli(*argv: str, stdin: str | None = None) -> tuple[int, str, str]:

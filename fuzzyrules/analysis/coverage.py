@@ -244,7 +244,7 @@ def _coordinates(factor: _Factor, r: int) -> FloatArray:
 def gap_intent(output: m.OutputVariable) -> str | None:
     """What the output declares it is where no rule fires, which makes a coverage gap its
     intent (None when it declares nothing of the kind)."""
-    if output.hold:
+    if output.hold and output.default is not None:  # hold needs a value for the first point
         return "it holds its last value there ('hold')"
     if output.default_is_nan:
         return "it is NaN there ('default nan')"

@@ -9,6 +9,7 @@ machine, and later processes load the machine code from numba's cache beside the
 
 from __future__ import annotations
 
+import functools
 import importlib.util
 import os
 import sys
@@ -83,21 +84,33 @@ def numba_module(source: Source) -> ModuleType:
 
 
 def _write(text: str, key: str) -> Path:
-    """The module file, written atomically; a temporary directory if the cache is read-only."""
-    for folder in (cache_dir(), Path(tempfile.gettempdir()) / f"fuzzyrules-{os.getuid()}"):
+    """The module file, written atomically into the cache, or, if the cache is read-only,
+    into a private temporary directory of this process (mode 0700, never a shared, guessable
+    name: numba loads what it finds beside the module)."""
+    for folder in (cache_dir(), None):
+        folder = folder or _private_folder()
         path = folder / f"rules_{key}.py"
         try:
             if path.exists() and path.read_text() == text:
                 return path
             folder.mkdir(parents=True, exist_ok=True)
             fd, temporary = tempfile.mkstemp(dir=folder, suffix=".tmp")
-            with os.fdopen(fd, "w") as f:
-                f.write(text)
-            os.replace(temporary, path)
+            try:
+                with os.fdopen(fd, "w") as f:
+                    f.write(text)
+                os.replace(temporary, path)
+            finally:
+                if os.path.exists(temporary):
+                    os.unlink(temporary)
             return path
         except OSError:
             continue
     raise OSError("no writable directory for the compiled rule base; set FUZZYRULES_CACHE")
+
+
+@functools.cache
+def _private_folder() -> Path:
+    return Path(tempfile.mkdtemp(prefix="fuzzyrules-"))
 
 
 def _import(path: Path, key: str) -> ModuleType:

@@ -147,7 +147,9 @@ class Consequents:
                     z = z + c * x[self.rows[name]]
             groups[s.key if o.aggregate is not None else len(groups)] = (w, z)
         for w, z in groups.values():
-            num = num + w * z
+            # a rule that does not fire adds nothing, even where its formula has no value (0 x
+            # NaN would be NaN), as FuzzyLite activates only the rules that fire
+            num = num + np.where(w != 0.0, w * z, 0.0)
             den = den + w
         return num, den
 

@@ -13,7 +13,7 @@ import re
 from .arithmetic import BUILTINS
 from .keywords import RESERVED
 
-__all__ = ["QUOTE", "format_name", "is_bare", "quotable"]
+__all__ = ["QUOTE", "format_name", "is_bare"]
 
 QUOTE = "`"
 _BARE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
@@ -23,11 +23,6 @@ _ELEMENT = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)\[([0-9]+(?:,[0-9]+)*)\]")
 def is_bare(name: str) -> bool:
     """Whether ``name`` reads back as itself without quotes."""
     return bool(_BARE.fullmatch(name)) and name not in RESERVED and name not in BUILTINS
-
-
-def quotable(name: str) -> bool:
-    """Whether a quoted form can hold ``name``."""
-    return bool(name) and QUOTE not in name and "\n" not in name and "\r" not in name
 
 
 def format_name(name: str) -> str:

@@ -32,7 +32,7 @@ def format_number(value: float) -> str:
         return "nan"
     if math.isinf(value):
         return "inf" if value > 0 else "-inf"
-    if value.is_integer() and abs(value) < 1e15:
+    if float(value).is_integer() and abs(value) < 1e15:  # an int from Python code too
         return str(int(value))
     return repr(value)
 

@@ -54,15 +54,15 @@ def coverage_gap(ctx: LintContext) -> Iterator[Finding]:
 
 @check("FR313", "formula-can-fail", severity=Severity.WARNING)
 def formula_can_fail(ctx: LintContext) -> Iterator[Finding]:
-    """A nonlinear consequent with no value somewhere its rule fires: ``sqrt(x - 0.5)`` below
-    0.5, ``log(x)`` at 0, ``1 / x`` at 0.
+    """A nonlinear consequent with no value (NaN) somewhere its rule fires: ``sqrt(x - 0.5)``
+    below 0.5, ``log(x - 0.5)`` below 0.5, ``0 / x`` at 0.
 
     There the output has no value and evaluation raises FR304 (unless the output declares
     ``default nan``). The domain is sampled as for FR310, and one of the points where it
     fails is reported, from the middle of the list rather than its rounded edge.
     Keep the argument in range, e.g. ``sqrt(max(x - 0.5, 0))``, or let the rule fire only
     where the formula holds. A formula that reads an earlier output is checked at call time
-    only.
+    only; an output declared ``default nan`` is not checked.
     """
     rb = ctx.rb
     formulas = [(k, rule, a) for k, rule in enumerate(rb.rules) for a in rule.consequents
@@ -76,13 +76,15 @@ def formula_can_fail(ctx: LintContext) -> Iterator[Finding]:
     shapes = {s.name: s.shape for s in rb.arrays}
     for k, rule, a in formulas:
         assert a.expr is not None
+        if rb.output(a.output).default_is_nan:  # NaN there is what the output declares
+            continue
         try:
             formula = compile_formula(a.expr, constants, rows, shapes, ())
         except ExprError:  # it reads an earlier output
             continue
         with np.errstate(all="ignore"):
             values = np.broadcast_to(formula(points, {}), points.shape[1:])
-        bad = np.flatnonzero(~np.isfinite(values) & (np.nan_to_num(fires[k]) > 0))
+        bad = np.flatnonzero(np.isnan(values) & (np.nan_to_num(fires[k]) > 0))
         if len(bad):
             j = int(bad[len(bad) // 2])  # inside the region, not at its rounded edge
             where = point_text(rb, {v.name: float(points[i, j]) for i, v in enumerate(rb.inputs)})

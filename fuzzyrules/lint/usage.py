@@ -200,8 +200,9 @@ def empty_rule_base(ctx: LintContext) -> Iterator[Finding]:
     """A rule base with no rules: an empty file, one whose rules were all commented out, or
     one that declares no outputs (a rule needs one).
 
-    Every other check passes on it vacuously, so without this an empty file lints clean,
-    though evaluating it gives nothing or only defaults. Write its rules, or delete the file.
+    The rule checks pass on it vacuously, so without this an empty file lints clean (a file
+    with declarations gets only their unused-name findings), though evaluating it gives nothing
+    or only defaults. Write its rules, or delete the file.
     """
     if ctx.rb.rules:
         return

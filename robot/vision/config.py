@@ -1,4 +1,4 @@
-"""The vision's settings (robot/config/vision.yaml): the palette, the checked parameters and
+"""The vision's settings (robot/vision/vision.yaml): the palette, the checked parameters and
 the loader that overlays a user's file on the packaged one. `robot.vision` re-exports them.
 """
 
@@ -118,7 +118,7 @@ class VisionConfig:
 
 
 def load_vision_config(path: str | Path | None = None) -> VisionConfig:
-    """Read robot/config/vision.yaml, then ``path`` over it: keys a file leaves out keep
+    """Read robot/vision/vision.yaml, then ``path`` over it: keys a file leaves out keep
     the packaged defaults; a given ``segmentation.prototypes`` replaces the whole palette."""
     source = "vision.yaml"
     try:

@@ -2,7 +2,7 @@
 
 Each stage is a pure function: ``yuyv_to_rgb`` (eq. 1) -> ``low_pass`` (§2.2) -> ``segment``
 and ``mode_filter`` (§2.3) -> ``dilate`` (§2.4) -> ``view_grid`` on ``cell_bounds`` (§3).
-``VisionPipeline`` chains them with one ``VisionConfig`` (robot/config/vision.yaml, read by
+``VisionPipeline`` chains them with one ``VisionConfig`` (robot/vision/vision.yaml, read by
 `robot.vision.config` and re-exported here).
 Pixel labels are 0..3 for ``CLASSES`` and ``UNKNOWN`` (4) for colours of no class; the cell
 layout (``cell_bounds``) lives in ``robot.core.grid`` and is re-exported here.

@@ -311,3 +311,17 @@ def test_activations_are_explain_s_strengths_as_one_array() -> None:
     assert got[:, 0] == pytest.approx([0.75, 0.25 * 0.5])
     per_point = e.explain(x=7.5).rules
     assert got[:, 1] == pytest.approx([a.strength for a in per_point])
+
+
+def test_a_rule_that_does_not_fire_adds_nothing_where_its_formula_has_no_value() -> None:
+    engine = fuzzyrules.loads(
+        "input speed on [0, 1]:\n    fast = ramp(0.6, 1)\n    slow = ramp(1, 0)\n"
+        "output force : weighted_average\n"
+        "rule 1: if speed is fast then force = sqrt(speed - 0.5)\n"
+        "rule 2: if speed is slow then force = 0\n").compile()
+    # at 0.3 only 'slow' fires (0.7): the root of -0.2 is never used
+    assert engine.evaluate(speed=0.3)["force"] == 0.0
+    # at 0.8: fast 0.5, slow 0.2 -> 0.5 * sqrt(0.3) / 0.7
+    assert engine.evaluate(speed=0.8)["force"] == pytest.approx(0.5 * 0.3 ** 0.5 / 0.7)
+    assert engine.evaluate(speed=np.array([0.3, 0.8]))["force"].tolist() == pytest.approx(
+        [0.0, 0.5 * 0.3 ** 0.5 / 0.7])

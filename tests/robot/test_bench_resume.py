@@ -10,6 +10,8 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[2]
 BIN = Path(sys.executable).parent
 SCENARIOS = [str(ROOT / "robot" / "scenarios" / f"{name}.yaml")
@@ -18,8 +20,10 @@ TIMINGS = ("wall_s", "decision_ms_median")
 
 
 def bench(out: Path, *extra: str) -> list[str]:
-    return [str(BIN / "robot-nav"), "bench", *SCENARIOS, "--planner", "mdp", "--max-steps", "4",
-            "--workers", "1", "--plots", "none", "--out", str(out), *extra]
+    """Six short episodes: enough that an interrupt after the first leaves some to resume."""
+    return [str(BIN / "robot-nav"), "bench", *SCENARIOS, "--planner", "mdp", "--planner",
+            "mdp-linear", "--max-steps", "4", "--workers", "1", "--plots", "none", "--out",
+            str(out), *extra]
 
 
 def rows(path: Path) -> list[dict[str, str]]:
@@ -42,17 +46,17 @@ def test_an_interrupted_bench_resumes_to_the_same_results(tmp_path: Path) -> Non
         _, err = process.communicate(timeout=60)
     assert process.returncode == 130
     finished = len(rows(results))
-    assert 1 <= finished < 3
+    assert 1 <= finished < 6
     assert err.splitlines()[-1] == (
-        f"robot-nav bench: interrupted; {finished} of 3 episodes are in {results}; run the "
+        f"robot-nav bench: interrupted; {finished} of 6 episodes are in {results}; run the "
         f"same command with --resume to finish them")
     assert "Traceback" not in err
 
     resumed = subprocess.run(bench(parts, "--resume"), capture_output=True, text=True,
                              timeout=300, check=True)
-    assert f"resuming: {finished} of 3 episodes are in {results}" in resumed.stderr
+    assert f"resuming: {finished} of 6 episodes are in {results}" in resumed.stderr
     assert rows(results) == rows(whole / "results.csv")
-    assert len({r["key"] for r in rows(results)}) == 3
+    assert len({r["key"] for r in rows(results)}) == 6
 
 
 def test_summarize_rebuilds_the_table_from_the_rows(tmp_path: Path) -> None:
@@ -69,3 +73,32 @@ def test_summarize_rebuilds_the_table_from_the_rows(tmp_path: Path) -> None:
     assert (missing.returncode, missing.stderr) == (
         1, f"robot-nav summarize: {tmp_path / 'results.csv'}: no such file (robot-nav bench "
            f"writes it)\n")
+
+
+def test_resume_keeps_only_whole_rows_of_this_run(tmp_path: Path) -> None:
+    from robot.results import COLUMNS, ResultsFile
+
+    path = tmp_path / "results.csv"
+    whole = {c: "" for c in COLUMNS} | {"scenario": "s", "planner": "mdp", "reached": "True",
+                                       "spl": "0.5", "steps": "3"}
+    lines = [",".join(COLUMNS)]
+    for key in ("this", "other"):
+        lines.append(",".join(str((whole | {"key": key})[c]) for c in COLUMNS))
+    lines.append("s,mdp,True")  # the row a killed run was writing
+    path.write_text("\n".join(lines) + "\n")
+    results = ResultsFile(path, ["this", "cut"], resume=True)
+    results.close()
+    assert [(r["key"], r["steps"], r["spl"]) for r in results.rows] == [("this", 3, 0.5)]
+    assert len(path.read_text().splitlines()) == 2  # the header and the kept row
+
+
+def test_an_episode_has_one_key_however_its_scenario_path_is_spelt(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from robot.batch import _Job
+    from robot.core.scenario import load_scenario
+    from robot.sim.options import EpisodeOptions
+
+    monkeypatch.chdir(ROOT)
+    spelt = [load_scenario(p) for p in ("robot/scenarios/fig06.yaml", SCENARIOS[0])]
+    keys = {_Job(s, "mdp", EpisodeOptions(), tmp_path, "none", None).identity() for s in spelt}
+    assert len(keys) == 1

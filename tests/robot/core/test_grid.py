@@ -1,4 +1,4 @@
-"""The view grid, its 5x5 cells and the label -> fraction step (robot/grid.py)."""
+"""The view grid, its 5x5 cells and the label -> fraction step (robot/core/grid.py)."""
 
 from __future__ import annotations
 

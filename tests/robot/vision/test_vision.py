@@ -1,4 +1,4 @@
-"""The vision pipeline: YUYV frame -> RGB -> labels -> 5x5 view grid (robot/vision.py)."""
+"""The vision pipeline: YUYV frame -> RGB -> labels -> 5x5 view grid (robot/vision/pipeline.py)."""
 
 from __future__ import annotations
 
