@@ -29,8 +29,11 @@ def pytest_addoption(parser: pytest.Parser) -> None:
 
 
 def pytest_configure(config: pytest.Config) -> None:
-    """A run given no paths also collects ``fuzzyrules_paths`` that its paths do not hold."""
-    if config.args_source is pytest.Config.ArgsSource.ARGS:
+    """A run given no paths also collects ``fuzzyrules_paths`` that its paths do not hold.
+    (pytest before 7.4 cannot say whether paths were given: there the ini paths are not added,
+    and the plugin, loaded in every session of such a pytest, stays out of its way.)"""
+    sources = getattr(pytest.Config, "ArgsSource", None)
+    if sources is None or config.args_source is sources.ARGS:
         return
     given = [Path(a).resolve() for a in config.args]
     for path in _listed(config):

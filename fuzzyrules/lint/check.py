@@ -23,8 +23,9 @@ from ..rule_base import RuleBase
 __all__ = ["Check", "Finding", "LintContext", "LintOptions", "check"]
 
 
-# flake8's form: a bare ``noqa``, or ``noqa:`` and codes; text after the codes is free.
-_NOQA = re.compile(r"#\s*(?i:noqa)\b(?::\s*(?P<codes>[A-Z]+[0-9]+\b(?:[\s,]+[A-Z]+[0-9]+\b)*))?")
+# flake8's form: a bare ``noqa``, or ``noqa:`` and codes in any case; text after them is free.
+_NOQA = re.compile(r"#\s*noqa\b(?::\s*(?P<codes>[A-Z]+[0-9]+\b(?:[\s,]+[A-Z]+[0-9]+\b)*))?",
+                   re.IGNORECASE)
 
 
 def noqa_codes(comment: str) -> tuple[str, ...] | None:
@@ -34,7 +35,7 @@ def noqa_codes(comment: str) -> tuple[str, ...] | None:
     if not match:
         return None
     codes = match.group("codes")
-    return tuple(re.split(r"[\s,]+", codes)) if codes else ()
+    return tuple(re.split(r"[\s,]+", codes.upper())) if codes else ()  # fr310 is FR310
 
 @dataclass(frozen=True)
 class LintOptions:

@@ -249,7 +249,8 @@ def unknown_noqa_code(ctx: LintContext) -> Iterator[Finding]:
     for comment in ctx.doc.comments:
         for code in noqa_codes(comment.text) or ():
             if not any(known.startswith(code) for known in CODES):
-                start = comment.column + comment.text.index(code)
+                text = comment.text.upper()  # the code as written may be lower case
+                start = comment.column + text.index(code, text.index("NOQA"))
                 span = Span(ctx.rb.path, comment.line, start, comment.line, start + len(code))
                 yield Finding(span, f"'# noqa: {code}' names no code, so it suppresses "
                               f"nothing (docs/lint-codes.md lists the codes)")

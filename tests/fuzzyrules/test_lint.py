@@ -450,6 +450,7 @@ def test_a_coverage_gap_is_reported_exactly_when_a_dense_grid_finds_one(
 @pytest.mark.parametrize(("comment", "reported"), [
     ("# noqa: FR999", ["FR999"]), ("# noqa: FR3, FR31", []), ("# noqa", []),
     ("# noqa: FR310, FR77", ["FR77"]), ("# a note that mentions noqa-free text", []),
+    ("# noqa: fr999 -- FR999 was a typo", ["FR999"]),  # lower case, named again in the prose
 ])
 def test_a_noqa_code_that_names_no_code_is_reported(comment: str, reported: list[str]) -> None:
     text = ("input x on [0, 1]:\n    low = ramp(1, 0)\n    high = ramp(0, 1)\n"
@@ -458,7 +459,7 @@ def test_a_noqa_code_that_names_no_code_is_reported(comment: str, reported: list
     found = [d for d in lint_text(text) if d.code == "FR131"]
     assert [d.message.split("'")[1].removeprefix("# noqa: ") for d in found] == reported
     # the comment starts at column 34, after the 31 characters of the rule and two spaces
-    assert all((d.line, d.column) == (6, 34 + comment.index(c))
+    assert all((d.line, d.column) == (6, 34 + comment.upper().index(c))
                for d, c in zip(found, reported, strict=True))
 
 
