@@ -20,6 +20,7 @@ import numpy as np
 import yaml
 
 from .arrays import BoolArray, FloatArray
+from .yaml_keys import CheckedLoader, invalid_yaml
 
 __all__ = [
     "BoxObstacle",
@@ -41,8 +42,6 @@ __all__ = [
 
 MAX_FILE_BYTES = 1_000_000
 MAX_SHAPES = 500
-MAX_DEPTH = 32  # YAML nesting; the schema needs 4, and PyYAML recurses once per level
-MAX_NUMBER_CHARS = 100  # an integer's digits; int() refuses more than 4300
 MAX_ARENA_AREA = 400.0
 """Square metres: the oracle rasterises the whole arena in 2 cm cells, a million cells at most
 (about 170 MB while it is built; a 100 m square would need 4 GB)."""
@@ -437,67 +436,15 @@ def parse_scenario(data: Any, source: str = "<dict>", name: str = "unnamed") -> 
     return scenario
 
 
-class _Loader(yaml.SafeLoader):
-    """`yaml.SafeLoader` that also refuses, at their line, what PyYAML lets through or fails on
-    without one: a mapping key given twice (PyYAML keeps the last), nesting deeper than
-    `MAX_DEPTH` (a RecursionError) and integers longer than `MAX_NUMBER_CHARS`."""
-
-    def __init__(self, stream: str) -> None:
-        super().__init__(stream)
-        self._depth = 0
-
-    def compose_node(self, parent: yaml.Node | None,
-                     index: int | yaml.Node | None) -> yaml.Node | None:
-        self._depth += 1
-        try:
-            if self._depth > MAX_DEPTH:
-                # types-PyYAML leaves Parser.peek_event unannotated
-                raise yaml.composer.ComposerError(
-                    None, None, f"nested more than {MAX_DEPTH} levels deep",
-                    self.peek_event().start_mark)  # type: ignore[no-untyped-call]
-            # types-PyYAML says int: PyYAML also passes None (the root, a key) and a key node
-            # (that key's value)
-            return super().compose_node(parent, index)  # type: ignore[arg-type]
-        finally:
-            self._depth -= 1
-
-    def construct_mapping(self, node: yaml.MappingNode,
-                          deep: bool = False) -> dict[Any, Any]:
-        first: dict[Any, int] = {}
-        for key_node, _ in node.value:
-            if isinstance(key_node, yaml.ScalarNode) and key_node.tag != "tag:yaml.org,2002:merge":
-                key = self.construct_object(key_node)
-                if key in first:
-                    raise yaml.constructor.ConstructorError(
-                        None, None, f"duplicate key {key!r} (first on line {first[key]})",
-                        key_node.start_mark)
-                first[key] = key_node.start_mark.line + 1
-        return super().construct_mapping(node, deep)
-
-    def construct_yaml_int(self, node: yaml.ScalarNode) -> int:
-        if len(node.value) > MAX_NUMBER_CHARS:
-            raise yaml.constructor.ConstructorError(
-                None, None, f"a number of {len(node.value)} characters (at most "
-                            f"{MAX_NUMBER_CHARS})", node.start_mark)
-        return super().construct_yaml_int(node)
-
-
-_Loader.add_constructor("tag:yaml.org,2002:int", _Loader.construct_yaml_int)
-
-
 def loads_scenario(text: str, source: str = "<string>", name: str = "unnamed") -> Scenario:
-    """Parse YAML text (safe tags only, `_Loader`); syntax errors report line and column."""
+    """Parse YAML text (safe tags only, `CheckedLoader`); errors report line and column."""
     if len(text) > MAX_FILE_BYTES:
         raise ScenarioError(f"{source}: the text has {len(text)} characters, more than the "
                             f"{MAX_FILE_BYTES} allowed")
     try:
-        data = yaml.load(text, Loader=_Loader)  # _Loader is a SafeLoader: safe tags only
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        where = f"{source}:{mark.line + 1}:{mark.column + 1}" if mark else source
-        raise ScenarioError(f"{where}: invalid YAML: {exc.problem or exc.context}") from None
+        data = yaml.load(text, Loader=CheckedLoader)  # a SafeLoader: safe tags only
     except yaml.YAMLError as exc:
-        raise ScenarioError(f"{source}: invalid YAML: {exc}") from None
+        raise ScenarioError(invalid_yaml(exc, source, column=True)) from None
     return parse_scenario(data, source, name)
 
 

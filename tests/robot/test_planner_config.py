@@ -66,6 +66,9 @@ def test_a_file_overrides_only_the_knobs_it_names(tmp_path: Path) -> None:
     ("max_turn: 0.3\nmax_turn: 0.2\n", ":2: 'max_turn' given twice (first on line 1)"),
     ("- max_turn\n", ":1: expected a mapping of settings (key: value lines)"),
     ("max_turn: [0.3\n", ":2: invalid YAML"),
+    ("sweeps: " + "1" * 5000 + "\n", ":1: invalid YAML: a number of 5000 characters (at most "
+                                     "100)"),  # int() itself would refuse it with a ValueError
+    ("cap: " + "[" * 40 + "]" * 40 + "\n", ":1: invalid YAML: nested more than 32 levels deep"),
 ])
 def test_a_bad_file_is_one_error_at_its_line(tmp_path: Path, text: str, message: str) -> None:
     path = tmp_path / "bad.yaml"
