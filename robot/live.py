@@ -14,6 +14,7 @@ import itertools
 import math
 import signal
 import statistics
+import sys
 import threading
 import time
 from collections.abc import Callable, Iterator
@@ -22,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from .core.motion import Move
-from .core.robot import Robot, RobotStopped
+from .core.robot import Robot, RobotError, RobotStopped
 from .core.scenario import DEFAULT_MAX_STEPS, DEFAULT_STUCK_STEPS, Goal, Pose, StuckWatch
 from .planners.base import Observation, Planner
 from .vision import VisionPipeline, VisionStages
@@ -120,11 +121,25 @@ def run_live(robot: Robot, planner: Planner, vision: VisionPipeline, goal: Goal,
             reason, message = "interrupted", f"interrupted ({by})"
         finally:
             with _signals_ignored():
-                robot.stop()
+                _stop(robot, sys.exc_info()[1], message)
     wall = time.perf_counter() - started
     result = LiveResult(goal, steps, reason, message)
     result.metrics = _metrics(result, name, planner.name, wall, resolution, rulebases or {})
     return result
+
+
+def _stop(robot: Robot, error: BaseException | None, stopped_because: str) -> None:
+    """Stop ``robot``; if that fails after the run already ended badly (``error`` on its
+    way out, or a safety stop or interrupt said in ``stopped_because``), the one message
+    says both, since the first is why the run ended and the second that the robot may still
+    be walking."""
+    try:
+        robot.stop()
+    except RobotError as failed:
+        first = str(error) if error is not None else stopped_because
+        if not first:
+            raise
+        raise RobotError(f"{first}; then {failed}") from error
 
 
 _STOPPING_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)

@@ -5,7 +5,7 @@ The services keep every call in order (``calls``), so a test can check that noth
 left walking; ``fall_at``, ``fail_at``, ``interrupt_at`` (a move number) and ``stall_at``
 (a frame number) inject a fall event, a motion error, a Ctrl-C (or ``interrupt_signal``) and a
 camera that stops answering; ``silent_camera`` makes ALVideoDevice answer every request with no
-image.
+image; ``stop_fails`` makes ALMotion.stopMove raise.
 """
 
 from __future__ import annotations
@@ -46,6 +46,7 @@ class FakeNao:
         self.interrupt_at: int | None = None
         self.interrupt_signal = signal.SIGINT
         self.stall_at: int | None = None
+        self.stop_fails = False
         self.frames = self.moves = 0
         self.encoder = load_vision_config().decoder
         self.fall = _Subscriber()
@@ -106,6 +107,8 @@ class _Motion:
 
     def stopMove(self) -> None:
         self.nao.log("stopMove")
+        if self.nao.stop_fails:
+            raise RuntimeError("ALMotion: the motion proxy is not responding")
 
     def getRobotPosition(self, use_sensors: bool) -> list[float]:
         p = self.nao.naoqi_pose()

@@ -89,6 +89,28 @@ def test_a_motion_error_stops_the_walk_and_is_one_line(
     assert nao.left_safe()
 
 
+def test_a_stop_that_fails_after_a_motion_error_says_both(
+        nao: FakeNao, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    nao.fail_at, nao.stop_fails = 2, True
+    assert _live(nao, tmp_path / "out") == 1
+    assert capsys.readouterr().err.splitlines()[-1] == (
+        "robot-nav live: ALMotion.moveTo failed: RuntimeError: ALMotion: the left knee motor "
+        "is too hot; then stopping the NAO failed, it may still be walking: "
+        "ALMotion.stopMove: RuntimeError: ALMotion: the motion proxy is not responding")
+    # rest and the camera's release are still tried after stopMove failed
+    assert nao.calls[nao.calls.index("stopMove"):] == ["stopMove", "rest", "unsubscribe"]
+
+
+def test_a_stop_that_fails_after_a_fall_names_the_fall_first(
+        nao: FakeNao, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    nao.fall_at, nao.stop_fails = 2, True
+    assert _live(nao, tmp_path / "out") == 1
+    assert capsys.readouterr().err.splitlines()[-1] == (
+        "robot-nav live: the robot fell (ALMemory robotHasFallen); then stopping the NAO "
+        "failed, it may still be walking: ALMotion.stopMove: RuntimeError: ALMotion: the "
+        "motion proxy is not responding")
+
+
 def test_a_fall_stops_the_walk_with_a_clear_message(
         nao: FakeNao, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     nao.fall_at = 2
