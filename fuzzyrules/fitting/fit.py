@@ -90,6 +90,7 @@ def fit(rule_base: RuleBase, data: DataLike, *, method: Method = "lsq",
     text, base = source_of(rule_base)
     dataset = as_dataset(data)
     train, check = _split(dataset, validation)
+    held_out = len(dataset) - len(train)
     plans = [_plan(base, name, order) for name in (outputs or base.outputs.keys())]
     if method == "hybrid" and len(plans) != 1:
         raise FitError(base.path, "the hybrid rule tunes premises for one output; name it")
@@ -104,7 +105,7 @@ def fit(rule_base: RuleBase, data: DataLike, *, method: Method = "lsq",
     if method == "hybrid":
         plan = plans[0]
         premises = Premises(base, plan.rules)
-        _enough_rows(train, base, plan, ridge)
+        _enough_rows(train, base, plan, ridge, held_out)
         x = premises.columns(columns)
         problem = Problem(x, columns[plan.name],
                           premises.columns(checks) if checks is not None else None,
@@ -119,7 +120,7 @@ def fit(rule_base: RuleBase, data: DataLike, *, method: Method = "lsq",
     else:
         strengths = base.compile(backend="numpy").activations(**{n: columns[n] for n in inputs})
         for plan in plans:
-            _enough_rows(train, base, plan, ridge)
+            _enough_rows(train, base, plan, ridge, held_out)
             phi = normalised(strengths[list(plan.rules)], plan.average)
             xa = regressors(np.array([columns[n] for n in inputs]), plan.first_order)
             solve = solve_global if method == "lsq" else solve_local
@@ -200,7 +201,8 @@ def _split(data: Dataset, validation: float | DataLike | None
             raise ValueError(f"a validation fraction lies in (0, 1), not {validation}")
         cut = len(data) - max(1, round(len(data) * validation))
         if cut < 1:
-            raise DataError(data.path, f"{len(data)} rows cannot be split for validation")
+            raise DataError(data.path, f"a validation fraction of {validation:g} leaves none "
+                            f"of the {len(data)} rows to train on")
         return data.rows(slice(0, cut)), data.rows(slice(cut, None))
     return data, as_dataset(validation, "<validation>")
 
@@ -249,12 +251,16 @@ def _names_input(e: m.Expr | None, base: RuleBase) -> bool:
     return False
 
 
-def _enough_rows(train: Dataset, base: RuleBase, plan: _Output, ridge: float) -> None:
+def _enough_rows(train: Dataset, base: RuleBase, plan: _Output, ridge: float,
+                 held_out: int) -> None:
+    """`DataError` when least squares without a ridge has fewer rows than unknowns;
+    ``held_out`` rows of the same data went to validation, so keeping fewer is a way out."""
     unknowns = len(plan.rules) * ((len(base.inputs) + 1) if plan.first_order else 1)
     if ridge == 0.0 and len(train) < unknowns:
+        fewer = f", or hold out fewer than {held_out} for validation" if held_out else ""
         raise DataError(train.path, f"{len(train)} training rows cannot determine the "
                         f"{unknowns} consequent parameters of '{plan.name}': give more "
-                        "rows, or a ridge")
+                        f"rows, or a ridge{fewer}")
 
 
 def _term_edit(base: RuleBase, span: Span, params: FloatArray) -> Edit:

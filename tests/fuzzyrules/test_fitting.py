@@ -300,6 +300,16 @@ def test_too_few_rows_for_the_parameters() -> None:
     with pytest.raises(DataError, match="10 training rows cannot determine the 18"):
         fit(_zeroed(TRUE), data)
     assert fit(_zeroed(TRUE), data, ridge=1e-3).train_rmse["y"] < 0.1  # a ridge decides it
+    data = _points(20)
+    data["y"] = data["a"]
+    # 20 rows, 0.5 held out: 10 to train on, and the message says the split is a way out
+    with pytest.raises(DataError, match="10 training rows cannot determine the 18 consequent "
+                       r"parameters of 'y': give more rows, or a ridge, or hold out fewer "
+                       "than 10 for validation"):
+        fit(_zeroed(TRUE), data, validation=0.5)
+    with pytest.raises(DataError, match=r"a validation fraction of 0\.99 leaves none of the 20 "
+                       "rows to train on"):
+        fit(_zeroed(TRUE), data, validation=0.99)
 
 
 # --- the command line --------------------------------------------------------------------
