@@ -81,6 +81,8 @@ CODES: dict[str, Code] = {
         ("FR403", "subsumed-rule", "a rule whose condition only narrows another with the same "
                                    "values"),
         ("FR404", "dead-rule", "a rule with weight 0"),
+        ("FR405", "read-before-concluded", "a condition on an output term that no earlier "
+                                           "rule concludes: its degree is always 0"),
     ),
     **_codes(
         "check",

@@ -107,6 +107,16 @@ class RuleBase:
     def constant(self, name: str) -> m.Constant:
         return _find(self.constants, name, "constant")
 
+    @property
+    def chained(self) -> bool:
+        """Whether a rule tests an output: FuzzyLite's chained rules, whose condition on an
+        output term reads the conclusions on it of the rules before (docs/dsl.md)."""
+        return any(self.is_output(p.variable) for r in self.rules
+                   for p in m.propositions(r.antecedent))
+
+    def is_output(self, name: str) -> bool:
+        return self.outputs.get(name) is not None
+
     def operators(self, rule: m.Rule) -> tuple[str, str]:
         """The conjunction and disjunction ``rule`` is evaluated with."""
         for block in self.blocks:

@@ -169,6 +169,8 @@ def _norms(rb: RuleBase, rule: m.Rule) -> tuple[str, str]:
 
 def require_simple(rb: RuleBase, consequents: Consequents) -> None:
     """Raise `Unsupported` naming why ``rb``'s consequents are not one matrix product."""
+    if rb.chained:
+        raise Unsupported("conditions on outputs (chained rules)")
     mamdani = [o.name for o in rb.outputs if o.mamdani]
     if mamdani:
         raise Unsupported(f"Mamdani outputs ({', '.join(mamdani)}): fuzzy-set consequents")

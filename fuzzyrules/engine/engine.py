@@ -15,7 +15,7 @@ and raises its own error.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, NoReturn, overload
 
@@ -24,6 +24,7 @@ import numpy.typing as npt
 
 from ..errors import InputError
 from ..language.arithmetic import did_you_mean
+from ..model import Proposition
 from .backend import Accelerator
 from .consequents import Consequents, OutputPlan
 from .explanation import Explanation, RuleActivation, proposition_degrees
@@ -309,9 +310,14 @@ class Engine:
             consequents = {k: _shaped(z, shape) for k, z in values.items()}
             activations.append(RuleActivation(rule, _shaped(degrees[r] * rule.weight, shape),
                                               consequents, proposition_degrees(
-                                                  self.rule_base, rule, block, shape)))
+                                                  self.rule_base, rule, block, shape,
+                                                  self._reader(r, degrees))))
         named = {name: _shaped(block[i], shape) for i, name in enumerate(self._scalars)}
         return Explanation(named, outputs, tuple(activations))
+
+    def _reader(self, rule: int, degrees: FloatArray) -> Callable[[Proposition], FloatArray]:
+        """How rule ``rule``'s conditions on outputs read the rules before it."""
+        return lambda p: self._general.read(rule, p, degrees)
 
 
 def _by_name(names: tuple[str, ...], results: list[FloatArray], shape: tuple[int, ...]

@@ -3,7 +3,7 @@ and a text for people (the one ``fuzzyrules eval --explain`` prints)."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -71,12 +71,20 @@ class Explanation:
 
 
 def proposition_degrees(rb: RuleBase, rule: m.Rule, block: FloatArray,
-                        shape: Sequence[int]) -> tuple[tuple[m.Proposition, Any], ...]:
+                        shape: Sequence[int],
+                        read: Callable[[m.Proposition], FloatArray] | None = None
+                        ) -> tuple[tuple[m.Proposition, Any], ...]:
     """Each proposition of ``rule`` with its hedged membership degree at the (clipped) inputs
-    ``block`` (inputs, points): what a person checks first when a rule fires unexpectedly."""
+    ``block`` (inputs, points): what a person checks first when a rule fires unexpectedly.
+    ``read`` gives a condition on an output its degree (hedged), from the rules before."""
     index = {v.name: i for i, v in enumerate(rb.inputs)}
-    found = []
+    found: list[tuple[m.Proposition, Any]] = []
     for p in m.propositions(rule.antecedent):
+        if p.term != m.ANY and rb.is_output(p.variable):
+            assert read is not None  # the engine reads conditions on outputs
+            mu = read(p)
+            found.append((p, float(mu[0]) if not shape else np.reshape(mu, tuple(shape))))
+            continue
         if p.term == m.ANY:
             mu = np.ones(block.shape[1])
         else:

@@ -9,6 +9,7 @@ one numpy expression per rule.
 from __future__ import annotations
 
 from collections.abc import Iterator
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
@@ -46,8 +47,42 @@ class Layer(Protocol):
 
 
 def choose_layer(rb: RuleBase) -> Layer:
-    fast = GaussianProductLayer.build(rb)
+    fast = GaussianProductLayer.build(rb) if not rb.chained else None
     return fast if fast is not None else GeneralLayer(rb)
+
+
+@dataclass(frozen=True)
+class _Read:
+    """A condition ``output is [hedges] term`` in rule ``rule``: FuzzyLite's activation degree
+    of that term so far, the conclusions ``(rule, weight, hedges)`` on it in the rules before,
+    their weighted, hedged strengths folded by ``aggregate`` (FuzzyLite's grouped terms)."""
+
+    rule: int
+    hedges: tuple[str, ...]
+    conclusions: tuple[tuple[int, float, tuple[str, ...]], ...]
+    aggregate: NormFn
+
+    def degree(self, out: FloatArray) -> FloatArray:
+        """The hedged degree from the earlier rows of ``out`` (rules, points)."""
+        total = np.zeros(out.shape[1])
+        for rule, weight, hedges in self.conclusions:
+            w = out[rule] * weight
+            for hedge in reversed(hedges):
+                w = HEDGES[hedge].apply(w)
+            total = self.aggregate(total, w)
+        for hedge in reversed(self.hedges):
+            total = HEDGES[hedge].apply(total)
+        return total
+
+
+def _read(rb: RuleBase, rule: int, p: m.Proposition) -> _Read:
+    output = rb.output(p.variable)
+    # FuzzyLite groups with the output's aggregation, or adds without one
+    aggregate = DISJUNCTIONS[output.aggregate or "unbounded_sum"].apply
+    conclusions = tuple((r, rb.rules[r].weight, a.hedges) for r in range(rule)
+                        for a in rb.rules[r].consequents
+                        if a.output == p.variable and a.term == p.term)
+    return _Read(rule, p.hedges, conclusions, aggregate)
 
 
 def _propositions(a: m.Antecedent) -> Iterator[m.Proposition] | None:
@@ -145,9 +180,18 @@ class GeneralLayer:
 
     def __init__(self, rb: RuleBase) -> None:
         index = {v.name: i for i, v in enumerate(rb.inputs)}
+        self.rb = rb
         self.uses: dict[tuple[str, str], int] = {}
         self.literals: dict[tuple[int, tuple[str, ...]], int] = {}
-        self.programs = [self._compile(rule.antecedent) for rule in rb.rules]
+        self.reads: list[_Read] = []
+        self.programs = []
+        chained_rules = []
+        for r, rule in enumerate(rb.rules):
+            before = len(self.reads)
+            self._rule = r
+            self.programs.append(self._compile(rule.antecedent))
+            if len(self.reads) > before:
+                chained_rules.append(r)
         self.operators = [(CONJUNCTIONS[c].apply, DISJUNCTIONS[d].apply)
                           for c, d in map(rb.operators, rb.rules)]
         by_family: dict[str, list[tuple[int, int, tuple[float, ...]]]] = {}
@@ -162,10 +206,13 @@ class GeneralLayer:
         ]
         self.literal_use = np.array([use for use, _ in self.literals], dtype=np.intp)
         self.hedged = [(k, hedges) for (_, hedges), k in self.literals.items() if hedges]
-        singles = [(r, p[1]) for r, p in enumerate(self.programs) if p[0] == "lit"]
+        # rules that read outputs go last, in rule order: they read the rows before theirs
+        free = [(r, p) for r, p in enumerate(self.programs) if r not in chained_rules]
+        singles = [(r, p[1]) for r, p in free if p[0] == "lit"]
         self.single_rules = np.array([r for r, _ in singles], dtype=np.intp)
         self.single_literals = np.array([k for _, k in singles], dtype=np.intp)
-        self.compound = [(r, p) for r, p in enumerate(self.programs) if p[0] != "lit"]
+        self.compound = [(r, p) for r, p in free if p[0] != "lit"]
+        self.compound += [(r, self.programs[r]) for r in chained_rules]
 
     def _compile(self, a: m.Antecedent) -> _Node:
         return m.fold_antecedent(a, self._literal, _negated, _joined)
@@ -173,6 +220,9 @@ class GeneralLayer:
     def _literal(self, a: m.Proposition) -> _Node:
         if a.term == m.ANY:
             return ("any", a.hedges)
+        if self.rb.is_output(a.variable):
+            self.reads.append(_read(self.rb, self._rule, a))
+            return ("read", len(self.reads) - 1)
         use = self.uses.setdefault((a.variable, a.term), len(self.uses))
         return ("lit", self.literals.setdefault((use, a.hedges), len(self.literals)))
 
@@ -195,21 +245,24 @@ class GeneralLayer:
             literals[k] = mu
         return literals
 
-    def _run(self, node: _Node, mu: FloatArray, ops: tuple[NormFn, NormFn]) -> FloatArray:
+    def _run(self, node: _Node, mu: FloatArray, ops: tuple[NormFn, NormFn], out: FloatArray
+             ) -> FloatArray:
         kind, arg = node
         if kind == "lit":
             return mu[arg]
+        if kind == "read":
+            return self.reads[arg].degree(out)
         if kind == "any":
             one = np.ones(mu.shape[1])
             for hedge in reversed(arg):
                 one = HEDGES[hedge].apply(one)
             return one
         if kind == "not":
-            return 1.0 - self._run(arg, mu, ops)
+            return 1.0 - self._run(arg, mu, ops, out)
         fold = ops[0] if kind == "and" else ops[1]
-        result = self._run(arg[0], mu, ops)
+        result = self._run(arg[0], mu, ops, out)
         for operand in arg[1:]:
-            result = fold(result, self._run(operand, mu, ops))
+            result = fold(result, self._run(operand, mu, ops, out))
         return result
 
     def degrees(self, block: FloatArray) -> FloatArray:
@@ -219,8 +272,14 @@ class GeneralLayer:
             out = np.empty((len(self.programs), block.shape[1]))
             out[self.single_rules] = mu[self.single_literals]
             for r, program in self.compound:
-                out[r] = self._run(program, mu, self.operators[r])
+                out[r] = self._run(program, mu, self.operators[r], out)
         return out
+
+    def read(self, rule: int, p: m.Proposition, degrees: FloatArray) -> FloatArray:
+        """The degree of the condition ``p`` on an output in rule ``rule``, from the rules'
+        ``degrees`` (rules, points): what an explanation shows."""
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            return _read(self.rb, rule, p).degree(degrees)
 
     def strengths(self, buffer: FloatArray) -> FloatArray:
         return self.degrees(buffer)

@@ -156,6 +156,9 @@ class Premises:
             self.conjunctions.append(conjunction)
             literals = []
             for p in _conjoined(rule):
+                if rule_base.is_output(p.variable):
+                    raise _refuse(rule, f"it tests output '{p.variable}', whose degree comes "
+                                  "from other rules, not from a term of an input")
                 variable = rule_base.input(p.variable)
                 term = variable.term(p.term)
                 if p.term == m.ANY:

@@ -317,6 +317,14 @@ class _Writer:
         if isinstance(a, m.Proposition):
             if a.term == m.ANY or [h for h in a.hedges if h != "not"] or len(a.hedges) > 1:
                 self.extension(f"{rule.label}: hedges or 'any' in a condition")
+            if self.rb.is_output(a.variable):
+                self.extension(f"{rule.label}: a condition on output '{a.variable}' "
+                               "(FuzzyLite's chained rules)")
+                if (a.variable, a.term) in {(c.output, c.term) for c in rule.consequents} \
+                        and len(rule.consequents) > 1:
+                    raise ExportError(f"{rule.label}: its condition tests '{a.variable} is "
+                                      f"{a.term}', which it concludes beside another output: "
+                                      "one FCL rule per conclusion would read the first")
             term = a.term if a.term == m.ANY else self.terms[a.variable][a.term]
             return " ".join([self.names[a.variable], "is", *a.hedges, term])
         if isinstance(a, m.Not):

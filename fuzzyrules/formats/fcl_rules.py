@@ -173,13 +173,10 @@ class Condition:
 
     def proposition(self) -> m.Antecedent:
         variable = self.at.name("an input")
-        known = self.words.inputs.get(variable.text)
+        known = self.words.inputs.get(variable.text) or self.output_terms(variable.text)
         if known is None:
-            code = "FR102"
-            hint = "is an output; a condition tests inputs" \
-                if variable.text in self.words.outputs else "is not an input" \
-                f"{did_you_mean(variable.text, self.words.inputs)}"
-            raise self.reader.fail(variable, code, f"'{variable.text}' {hint}")
+            raise self.reader.fail(variable, "FR102", f"'{variable.text}' is not an input"
+                                   f"{did_you_mean(variable.text, self.words.inputs)}")
         name, terms = known
         hedges, term = self.modified()
         span = self.reader.span(variable, term)
@@ -189,10 +186,22 @@ class Condition:
                                   self.reader.span(term))
             return plain if words.count("not") % 2 == 0 else m.Not(plain, span)
         if term.text not in terms:
-            raise self.reader.fail(term, "FR101", f"unknown term '{term.text}' of input "
+            kind = "input" if variable.text in self.words.inputs else "output"
+            raise self.reader.fail(term, "FR101", f"unknown term '{term.text}' of {kind} "
                                    f"'{variable.text}'{did_you_mean(term.text, terms)}")
         return m.Proposition(name, terms[term.text], words, span, self.reader.span(variable),
                              self.reader.span(term), tuple(self.reader.span(h) for h in hedges))
+
+    def output_terms(self, fcl: str) -> tuple[str, Mapping[str, str]] | None:
+        """An output a condition tests (FuzzyLite's chained rules, as its FclImporter reads
+        them): its name and the terms that name a fuzzy set or a singleton."""
+        known = self.words.outputs.get(fcl)
+        if known is None:
+            return None
+        name, singletons, _ = known
+        terms = {k: t.name for k, t in (*self.words.fuzzy.get(fcl, {}).items(),
+                                        *singletons.items())}
+        return name, terms
 
     def conclusions(self) -> list[tuple[m.Assignment, float | None]]:
         """FuzzyLite hedges the rule's activation in place, so a conclusion's hedges also act

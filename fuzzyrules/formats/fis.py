@@ -88,6 +88,12 @@ class _Writer:
 
     def check_system(self) -> None:
         rb = self.rb
+        tested = [p.variable for r in rb.rules for p in m.propositions(r.antecedent)
+                  if rb.is_output(p.variable)]
+        if tested:
+            raise ExportError(f"a rule tests output '{tested[0]}' (FuzzyLite's chained "
+                              "rules): a MATLAB rule gives one MF index per input, none to "
+                              "an output's MFs")
         if any((b.conjunction, b.disjunction) != (rb.conjunction, rb.disjunction)
                for b in rb.blocks if any(r.block == b.name for r in rb.rules)):
             raise ExportError("MATLAB has one AND and one OR method per system; the rule "

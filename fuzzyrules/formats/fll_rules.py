@@ -139,7 +139,8 @@ class RuleParser:
         term = self.at.take("a term")
         name = ref.terms.get(term.text)
         if name is None:
-            raise self.reader.fail(term, "FR101", f"unknown term '{term.text}' of input "
+            kind = "output" if variable.text in self.outputs else "input"
+            raise self.reader.fail(term, "FR101", f"unknown term '{term.text}' of {kind} "
                                    f"'{variable.text}'{did_you_mean(term.text, ref.terms)}")
         span = self.reader.span(variable, term)
         if not ref.enabled:  # FuzzyLite: a disabled input fulfils no proposition
@@ -159,11 +160,10 @@ class RuleParser:
     def input(self, token: Token) -> InputRef:
         if token.text in self.inputs:
             return self.inputs[token.text]
-        if token.text in self.outputs:
-            raise self.reader.fail(token, "FR102", f"'{token.text}' is an output: conditions on "
-                                   "outputs are not supported (FuzzyLite's chained rule "
-                                   "blocks read the value an earlier block defuzzified in "
-                                   "the same evaluation; every rule here reads inputs only)")
+        output = self.outputs.get(token.text)
+        if output is not None:  # FuzzyLite reads the activation of the term so far
+            return InputRef(output.name, output.enabled,
+                            {k: a.term for k, a in output.terms.items() if a.term is not None})
         raise self.reader.fail(token, "FR102", f"unknown input '{token.text}'"
                                f"{did_you_mean(token.text, self.inputs)}")
 

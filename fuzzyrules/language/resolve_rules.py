@@ -108,7 +108,9 @@ class RuleStatements:
                                     constants, self.shapes)
             except ExprError as exc:
                 raise self._fail(exc) from None
-        variable = self.owner.inputs.get(name)
+        variable: m.InputVariable | m.OutputVariable | None = self.owner.inputs.get(name)
+        if variable is None and not p.indices:
+            variable = self.owner.outputs.get(name)  # FuzzyLite's chained rules (docs/dsl.md)
         if variable is None:
             self._unknown_input(p)
         assert variable is not None
@@ -121,14 +123,16 @@ class RuleStatements:
             if p.term in self.owner.invalid_terms:  # its definition's error says enough
                 raise Failed
             names = [x.name for x in variable.terms]
-            raise self.owner.error(p.term_span, "FR101", f"unknown term '{p.term}' of input "
+            kind = "input" if isinstance(variable, m.InputVariable) else "output"
+            if not names and kind == "output":
+                raise self.owner.error(p.variable_span, "FR102", f"'{name}' is an output "
+                                       "without terms; a condition tests an input or a term "
+                                       "of an output that earlier rules conclude")
+            raise self.owner.error(p.term_span, "FR101", f"unknown term '{p.term}' of {kind} "
                                    f"'{name}'{did_you_mean(p.term, names)}")
         return dataclasses.replace(p, variable=name, indices=())
 
     def _unknown_input(self, p: m.Proposition) -> None:
-        if p.variable in self.owner.outputs:
-            raise self.owner.error(p.variable_span, "FR102", f"'{p.variable}' is an output; "
-                                   "a rule's condition tests inputs")
         if p.variable in self.owner.arrays:
             shape = self.owner.arrays[p.variable].shape
             raise self.owner.error(p.variable_span, "FR102", f"input array '{p.variable}' "

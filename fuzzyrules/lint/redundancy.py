@@ -1,11 +1,14 @@
 """Lint checks of rules against one another: rules that repeat, contradict, only narrow one
 another, or never fire. Conditions are compared structurally, conjunctions and disjunctions as
-sets, so ``a and b`` is the same condition as ``b and a``.
+sets, so ``a and b`` is the same condition as ``b and a``. A condition on an output term
+reads the conclusions on it of the rules before (FuzzyLite's chained rules), so it is the same
+condition only where as many of those precede.
 """
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Iterator
+from collections import Counter
+from collections.abc import Hashable, Iterator, Mapping
 from dataclasses import dataclass
 
 from .. import model as m
@@ -14,9 +17,11 @@ from ..language.printer import format_expr
 from ..rule_base import RuleBase
 from .check import Finding, LintContext, check
 
-__all__ = ["conflicting_rules", "dead_rule", "duplicate_rule", "subsumed_rule"]
+__all__ = ["conflicting_rules", "dead_rule", "duplicate_rule", "read_before_concluded",
+           "subsumed_rule"]
 
-_Literal = tuple[str, tuple[str, ...], str]  # (input, hedges, term)
+# (variable, hedges, term, conclusions before it: an output term's, else 0)
+_Literal = tuple[str, tuple[str, ...], str, int]
 
 
 @dataclass(frozen=True)
@@ -31,21 +36,22 @@ class _Negation:
 
 
 _Key = _Literal | _Junction | _Negation
-_ALWAYS: _Literal = ("", (), m.ANY)  # every unhedged `x is any`, whatever x
+_ALWAYS: _Literal = ("", (), m.ANY, 0)  # every unhedged `x is any`, whatever x
 
 
-def _key(a: m.Antecedent) -> _Key:
+def _key(a: m.Antecedent, before: Mapping[tuple[str, str], int]) -> _Key:
     """A condition's structure, blind to positions and to the order and repetition of ``and``
-    and ``or`` operands; ``not (x is t)`` is ``x is not t``; ``x is any`` always holds."""
-    return m.fold_antecedent(a, _literal_key, _negated_key, _junction_key)
-
-
-def _literal_key(a: m.Proposition) -> _Key:
-    return _ALWAYS if a.term == m.ANY and not a.hedges else (a.variable, a.hedges, a.term)
+    and ``or`` operands; ``not (x is t)`` is ``x is not t``; ``x is any`` always holds.
+    ``before``: how many conclusions on each output term precede the rule."""
+    def literal(p: m.Proposition) -> _Key:
+        if p.term == m.ANY and not p.hedges:
+            return _ALWAYS
+        return (p.variable, p.hedges, p.term, before.get((p.variable, p.term), 0))
+    return m.fold_antecedent(a, literal, _negated_key, _junction_key)
 
 
 def _negated_key(_: m.Not, inner: _Key) -> _Key:
-    return (inner[0], ("not", *inner[1]), inner[2]) if isinstance(inner, tuple) \
+    return (inner[0], ("not", *inner[1]), inner[2], inner[3]) if isinstance(inner, tuple) \
         else _Negation(inner)
 
 
@@ -105,10 +111,12 @@ class _Live:
 def _live(ctx: LintContext) -> list[_Live]:
     rb = ctx.rb
     live = []
+    before: Counter[tuple[str, str]] = Counter()
     for r in rb.rules:
         if r.weight > 0:
-            key = _key(r.antecedent)
+            key = _key(r.antecedent, before)
             live.append(_Live(r, _condition(rb, r, key), _values(r), _literals(key)))
+        before.update((a.output, a.term) for a in r.consequents if a.term is not None)
     return live
 
 
@@ -203,7 +211,7 @@ def subsumed_rule(ctx: LintContext) -> Iterator[Finding]:
                           key=lambda c: c[0], default=None)
             if general is not None:
                 added = " and ".join(" ".join([v, "is", *hedges, term])
-                                     for v, hedges, term in sorted(literals - general[2]))
+                                     for v, hedges, term, _ in sorted(literals - general[2]))
                 yield Finding(ctx.rule_span(rule),
                               f"subsumed rule: {rule.label} narrows {general[1].label} (adding "
                               f"'{added}') and assigns the same values")
@@ -221,3 +229,23 @@ def dead_rule(ctx: LintContext) -> Iterator[Finding]:
             span = rule.weight_expr.span if rule.weight_expr is not None \
                 else ctx.rule_span(rule)
             yield Finding(span, "dead rule: weight 0, so it never contributes to an output")
+
+
+@check("FR405", "read-before-concluded", severity=Severity.WARNING)
+def read_before_concluded(ctx: LintContext) -> Iterator[Finding]:
+    """A condition on an output term that no rule before it concludes.
+
+    A condition on an output reads the conclusions on that term of the rules before it, as
+    FuzzyLite evaluates rules in order (docs/dsl.md, "Conditions on outputs"): with none before
+    it, its degree is 0 at every point (1 under ``not``), so the rule never fires as written,
+    or always does. Move the rule below one that concludes the term.
+    """
+    concluded: set[tuple[str, str | None]] = set()
+    for rule in ctx.rb.rules:
+        for p in m.propositions(rule.antecedent):
+            if ctx.rb.is_output(p.variable) and p.term != m.ANY \
+                    and (p.variable, p.term) not in concluded:
+                yield Finding(p.span, f"'{p.variable} is {p.term}' is read before any rule "
+                              "concludes it, so its degree is always 0 here: a condition on "
+                              "an output reads the rules before it")
+        concluded.update((a.output, a.term) for a in rule.consequents)

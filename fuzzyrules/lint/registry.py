@@ -23,6 +23,7 @@ ALL: tuple[Check, ...] = (
     redundancy.conflicting_rules,
     redundancy.subsumed_rule,
     redundancy.dead_rule,
+    redundancy.read_before_concluded,
     coverage.coverage_gap,
     coverage.not_epsilon_complete,
     coverage.indistinguishable_terms,

@@ -25,15 +25,14 @@ GAPS = {
 LOADED = [p for p in SUGENO if p.name not in GAPS]
 # pyfuzzylite's Mamdani, Tsukamoto and hybrid examples, each with FuzzyLite's dataset
 FUZZY = sorted((ROOT / "pyfuzzylite").rglob("*.fll"))
-# chained systems: a rule tests an output FuzzyLite has just defuzzified
+# chained systems: a rule tests an output term, the activation earlier rules gave it
 CHAINED = ("laundry.fll", "simple_dimmer_chained.fll", "simple_dimmer_inverse.fll")
-FUZZY_LOADED = [p for p in FUZZY if p.name not in CHAINED]
 # FuzzyLite's own exports in three formats; the reference is pyfuzzylite on the .fll, on the
 # grid each format's own tool uses (docs/interop.md)
 EXPORTS = sorted(p for d in ("mamdani", "tsukamoto", "hybrid")
                  for p in (ROOT / "fuzzylite" / d).rglob("*") if p.suffix in (".fll", ".fcl",
                                                                          ".fis"))
-DATASETS = [*LOADED, *FUZZY_LOADED]
+DATASETS = [*LOADED, *FUZZY]
 
 
 def dataset(path: Path) -> tuple[list[str], np.ndarray]:
@@ -85,7 +84,7 @@ def reproduces(path: Path) -> None:
     assert [v.name for v in (*rb.inputs, *rb.outputs)] == names
     got = evaluate(rb, names, data)
     for j, output in enumerate(names[len(rb.inputs):], start=len(rb.inputs)):
-        fuzzy = path in FUZZY_LOADED or rb.output(output).implication is not None
+        fuzzy = path in FUZZY or rb.output(output).implication is not None
         atol = _tolerance(rb, output) if fuzzy else 1e-6
         np.testing.assert_allclose(got[output], expected(rb, path, data[:, j], output),
                                    rtol=0, atol=atol, equal_nan=True, err_msg=output)
@@ -125,7 +124,7 @@ def test_what_is_not_read_yet_says_what_it_is(name: str) -> None:
 
 
 def test_the_fuzzy_set_is_complete() -> None:
-    assert len(FUZZY) == 18 and len(FUZZY_LOADED) == 15 and len(EXPORTS) == 12
+    assert len(FUZZY) == 18 and len(EXPORTS) == 12
 
 
 def _reference(path: Path, points: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -176,13 +175,27 @@ def test_every_non_sugeno_file_of_the_set_is_listed() -> None:
 
 
 @pytest.mark.parametrize("name", CHAINED)
-def test_chained_systems_are_refused_naming_the_construct(name: str) -> None:
-    path = next(p for p in FUZZY if p.name == name)
-    with pytest.raises(RuleBaseError) as info:
-        fuzzyrules.load(path)
-    assert "is an output: conditions on outputs are not supported (FuzzyLite's chained rule " \
-        "blocks read the value an earlier block defuzzified in the same evaluation" \
-        in str(info.value).splitlines()[0]
+def test_chained_systems_test_outputs_and_cannot_go_to_a_fis(name: str) -> None:
+    # they reproduce their datasets above; here: they do test an output, and MATLAB's rules,
+    # one MF index per input, cannot say so
+    rb = fuzzyrules.load(next(p for p in FUZZY if p.name == name))
+    assert rb.chained
+    with pytest.raises(ExportError, match=r"a rule tests output '\w+' \(FuzzyLite's chained "
+                                          r"rules\): a MATLAB rule gives one MF index per input"):
+        formats.dumps(rb, ".fis")
+
+
+def test_the_chained_dimmer_reads_the_power_its_first_rules_concluded() -> None:
+    # at Ambient 0.25: DARK 1, MEDIUM and BRIGHT 0, so Power gets HIGH at 1 and nothing else;
+    # the rule "if Power is HIGH then InversePower is LOW" then reads 1, the other two 0.
+    # Power is the centroid of the triangle (0.5, 0.75, 1), 0.75 (the 1000 midpoints are
+    # symmetric about it); InversePower that of LOW alone, as if concluded directly.
+    rb = fuzzyrules.load(ROOT / "pyfuzzylite" / "mamdani" / "simple_dimmer_chained.fll")
+    out = rb.compile().evaluate(Ambient=0.25)
+    assert out["Power"] == pytest.approx(0.75, abs=1e-12)
+    direct = fuzzyrules.loads(str(rb).replace("if Power is HIGH then", "if Ambient is DARK then"))
+    assert out["InversePower"] == pytest.approx(direct.compile().evaluate(Ambient=0.25)[
+        "InversePower"], abs=1e-12)
 
 
 def test_jfuzzylogic_tipper_takes_its_universe_from_its_terms() -> None:

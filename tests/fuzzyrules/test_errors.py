@@ -46,7 +46,8 @@ CASES = [
     (BASE + "rule 1: if obstacel is big then reward = 1\n",
      "6:12: FR102 unknown input 'obstacel' (did you mean 'obstacle'?)"),
     (BASE + "rule 1: if reward is big then reward = 1\n",
-     "6:12: FR102 'reward' is an output; a rule's condition tests inputs"),
+     "6:12: FR102 'reward' is an output without terms; a condition tests an input or a "
+     "term of an output that earlier rules conclude"),
     (BASE + "const TARGET = 1\nrule 1: if obstacle is big then reward = TARGT\n",
      "7:42: FR103 unknown constant or input 'TARGT' (did you mean 'TARGET'?)"),
     (BASE + "rule 1: if obstacle is big then rewrd = 1\n",

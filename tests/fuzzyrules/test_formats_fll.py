@@ -285,10 +285,8 @@ def test_refusals_name_the_construct_and_its_line(change: tuple[str, str], messa
      "rule base here fires (General)"),
     ("  rule: if x is low and x is high then y is a\n",
      "t.fll:19:21: FR108 this rule uses 'and', but its rule block has no conjunction (line 18)"),
-    ("  rule: if y is a then y is a\n",
-     "t.fll:19:12: FR102 'y' is an output: conditions on outputs are not supported "
-     "(FuzzyLite's chained rule blocks read the value an earlier block defuzzified in the "
-     "same evaluation; every rule here reads inputs only)"),
+    ("  rule: if y is b then y is a\n",
+     "t.fll:19:17: FR101 unknown term 'b' of output 'y'"),
     ("  rule: if x is lo then y is a\n",
      "t.fll:19:17: FR101 unknown term 'lo' of input 'x' (did you mean 'low'?)"),
     ("  rule: if x is low then y is a with 2\n",
