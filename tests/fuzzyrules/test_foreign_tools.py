@@ -18,7 +18,7 @@ from fuzzyrules import formats
 from fuzzyrules.formats import ExportError
 from tests.conftest import RULEBASES
 from tests.fuzzyrules import foreign_tools as tools
-from tests.fuzzyrules.test_conformance import LOADED, dataset
+from tests.fuzzyrules.test_conformance import CHAINED, FUZZY, LOADED, dataset
 
 ROOT = Path(__file__).parent / "conformance"
 ORIGINALS = sorted((ROOT / "original" / "takagi-sugeno").rglob("*.fld"))
@@ -108,6 +108,23 @@ needs_fuzzylite = pytest.mark.skipif(tools.missing_fuzzylite() is not None,
 def test_fuzzylite_cpp_reads_our_export_with_the_same_numbers(path: Path, kind: str) -> None:
     rb, rows = case(path)
     compare_with_fuzzylite_cpp(rb, rows, kind)
+
+
+@needs_fuzzylite
+@pytest.mark.parametrize("name", CHAINED)
+def test_fuzzylite_cpp_reads_our_chained_rules_as_we_do(name: str) -> None:
+    # a condition on an output reads the activation earlier rules gave its term, in C++ 6.0
+    # as in pyfuzzylite 8; laundry's Detergent (mean of maximum, no condition on an output)
+    # is left out: on its two-plateau sets C++ 6.0 gives another value than pyfuzzylite 8,
+    # whose dataset this engine reproduces
+    path = next(p for p in FUZZY if p.name == name)
+    rb = fuzzyrules.load(path)
+    rows = dataset(path)[1][::4, :len(rb.inputs)]
+    theirs = tools.fuzzylite(export(rb, ".fll"), "fll", rows, len(rb.outputs))
+    mine = ours(rb, rows)
+    for j, output in enumerate(rb.outputs):
+        if output.name != "Detergent":
+            assert_agree(mine[:, j], theirs[:, j], np.ones(len(rows), bool), output.name)
 
 
 @needs_fuzzylite
