@@ -94,6 +94,14 @@ class _Writer:
             raise ExportError(f"a rule tests output '{tested[0]}' (FuzzyLite's chained "
                               "rules): a MATLAB rule gives one MF index per input, none to "
                               "an output's MFs")
+        fuzzy = [o.name for o in rb.outputs if o.mamdani]
+        weighted = [o.name for o in rb.outputs if not o.mamdani]
+        if fuzzy and weighted:
+            raise ExportError(f"a hybrid system ('{fuzzy[0]}' is a Mamdani output, "
+                              f"'{weighted[0]}' a weighted one): MATLAB and Octave evaluate a "
+                              "whole .fis as one Type, Octave every Type but 'mamdani' as "
+                              "Sugeno, so no .fis says it with these numbers; FLL and FCL "
+                              "hold it")
         if any((b.conjunction, b.disjunction) != (rb.conjunction, rb.disjunction)
                for b in rb.blocks if any(r.block == b.name for r in rb.rules)):
             raise ExportError("MATLAB has one AND and one OR method per system; the rule "
@@ -112,8 +120,12 @@ class _Writer:
             return
         for o in rb.outputs:
             if any(t.family != "singleton" for t in o.terms):
-                raise ExportError(f"output '{o.name}' has monotonic (Tsukamoto) terms, which "
-                                  "MATLAB does not have; FLL holds them")
+                raise ExportError(f"output '{o.name}' is a Tsukamoto output (a rule gives "
+                                  "the inverse of its monotonic term at the rule's strength): "
+                                  "a MATLAB Sugeno output MF is a constant or linear in the "
+                                  "inputs, and Octave calls any other MF type with the inputs, "
+                                  "never the strength, so no .fis says it with these numbers; "
+                                  "FLL and FCL hold it")
             # FuzzyLite's .fis says hold and clip (LockPrevious, LockRange); MATLAB's does not
             for flag, what in ((o.aggregate, f"aggregate {o.aggregate}"),
                                (o.hold and not self.fuzzylite, "hold"),

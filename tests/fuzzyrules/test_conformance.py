@@ -185,6 +185,23 @@ def test_chained_systems_test_outputs_and_cannot_go_to_a_fis(name: str) -> None:
         formats.dumps(rb, ".fis")
 
 
+@pytest.mark.parametrize(("system", "why"), [
+    ("tsukamoto/tsukamoto.fll", "output 'Ramps' is a Tsukamoto output (a rule gives the "
+     "inverse of its monotonic term at the rule's strength): a MATLAB Sugeno output MF is a "
+     "constant or linear in the inputs, and Octave calls any other MF type with the inputs, "
+     "never the strength, so no .fis says it with these numbers; FLL and FCL hold it"),
+    ("hybrid/tipper.fll", "a hybrid system ('mTip' is a Mamdani output, 'tsTip' a weighted "
+     "one): MATLAB and Octave evaluate a whole .fis as one Type, Octave every Type but "
+     "'mamdani' as Sugeno, so no .fis says it with these numbers; FLL and FCL hold it"),
+])
+def test_tsukamoto_and_hybrid_systems_are_not_written_to_fis_saying_why(system: str,
+                                                                        why: str) -> None:
+    rb = fuzzyrules.load(ROOT / "fuzzylite" / system)
+    with pytest.raises(ExportError) as info:
+        formats.dumps(rb, ".fis")
+    assert str(info.value) == why
+
+
 def test_the_chained_dimmer_reads_the_power_its_first_rules_concluded() -> None:
     # at Ambient 0.25: DARK 1, MEDIUM and BRIGHT 0, so Power gets HIGH at 1 and nothing else;
     # the rule "if Power is HIGH then InversePower is LOW" then reads 1, the other two 0.

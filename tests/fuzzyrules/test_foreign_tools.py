@@ -192,6 +192,19 @@ def test_octave_evalfis_reads_our_fis_export_with_the_same_numbers(path: Path) -
 
 
 @needs_octave
+def test_octave_cannot_evaluate_fuzzylites_tsukamoto_and_hybrid_fis() -> None:
+    # why our .fis writer refuses them: Octave evaluates every Type but 'mamdani' as Sugeno,
+    # calling an output MF that is not constant or linear as mf(params, inputs)
+    jobs = [((ROOT / "fuzzylite" / d / f).read_text(encoding="utf-8"), rows) for d, f, rows in (
+        ("tsukamoto", "tsukamoto.fis", np.array([[0.5]])),
+        ("hybrid", "tipper.fis", np.array([[5.0, 5.0]])))]
+    tsukamoto, hybrid = tools.octave_evalfis(jobs)
+    assert isinstance(tsukamoto, str) and "@rampmf" in tsukamoto
+    assert isinstance(hybrid, str) and "trapmf's second argument must be a parameter vector" \
+        in hybrid
+
+
+@needs_octave
 def test_octave_reads_its_hedged_indices_as_we_do() -> None:
     from tests.fuzzyrules.test_formats_fis import HEDGED
     rb = formats.fis.loads(HEDGED)
