@@ -92,7 +92,9 @@ def fit(rule_base: RuleBase, data: DataLike, *, method: Method = "lsq",
     train, check = _split(dataset, validation)
     plans = [_plan(base, name, order) for name in (outputs or base.outputs.keys())]
     if method == "hybrid" and len(plans) != 1:
-        raise FitError(base.path, "the hybrid rule tunes premises for one output; name it")
+        raise FitError(base.path, "the hybrid rule tunes the premises for one output at a "
+                       "time (as MATLAB's anfis); name one of "
+                       f"{', '.join(p.name for p in plans)} (--output NAME, outputs=[NAME])")
     inputs = [v.name for v in base.inputs]
     columns = train.checked([*inputs, *(p.name for p in plans)])
     checks = {n: check.column(n) for n in [*inputs, *(p.name for p in plans)]} \

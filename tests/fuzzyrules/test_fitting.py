@@ -193,6 +193,17 @@ def test_hybrid_needs_at_least_one_epoch() -> None:
         fit(_zeroed(TRUE), data, method="hybrid", epochs=5, patience=0)
 
 
+def test_hybrid_fits_one_output_at_a_time_naming_them() -> None:
+    two = TRUE.replace("output y : weighted_average", "output y : weighted_average\n"
+                       "output w : weighted_average") + "if a is low then w = 0\n"
+    data = {**_points(), "y": _points()["a"], "w": _points()["b"]}
+    with pytest.raises(FitError, match=r"one output at a time \(as MATLAB's anfis\); name "
+                                       r"one of y, w \(--output NAME, outputs=\[NAME\]\)"):
+        fit(fuzzyrules.loads(two), data, method="hybrid", epochs=2)
+    fitted = fit(fuzzyrules.loads(two), data, method="hybrid", epochs=2, outputs=["w"])
+    assert set(fitted.train_rmse) == {"w"}
+
+
 def test_hybrid_refuses_what_it_cannot_differentiate() -> None:
     text = TRUE.replace("rule 6: if a is high and b is large",
                         "rule 6: if a is high or b is large")
