@@ -51,15 +51,17 @@ def choose_layer(rb: RuleBase) -> Layer:
     return fast if fast is not None else GeneralLayer(rb)
 
 
+_Conclusion = tuple[int, float, tuple[str, ...]]  # (rule, weight, hedges)
+
+
 @dataclass(frozen=True)
 class _Read:
-    """A condition ``output is [hedges] term`` in rule ``rule``: FuzzyLite's activation degree
-    of that term so far, the conclusions ``(rule, weight, hedges)`` on it in the rules before,
-    their weighted, hedged strengths folded by ``aggregate`` (FuzzyLite's grouped terms)."""
+    """A condition ``output is [hedges] term``: FuzzyLite's activation degree of that term so
+    far, the ``conclusions`` on it of the rules before, their weighted, hedged strengths
+    folded by ``aggregate`` (FuzzyLite's grouped terms), then the condition's ``hedges``."""
 
-    rule: int
     hedges: tuple[str, ...]
-    conclusions: tuple[tuple[int, float, tuple[str, ...]], ...]
+    conclusions: tuple[_Conclusion, ...]
     aggregate: NormFn
 
     def degree(self, out: FloatArray) -> FloatArray:
@@ -73,16 +75,6 @@ class _Read:
         for hedge in reversed(self.hedges):
             total = HEDGES[hedge].apply(total)
         return total
-
-
-def _read(rb: RuleBase, rule: int, p: m.Proposition) -> _Read:
-    output = rb.output(p.variable)
-    # FuzzyLite groups with the output's aggregation, or adds without one
-    aggregate = DISJUNCTIONS[output.aggregate or "unbounded_sum"].apply
-    conclusions = tuple((r, rb.rules[r].weight, a.hedges) for r in range(rule)
-                        for a in rb.rules[r].consequents
-                        if a.output == p.variable and a.term == p.term)
-    return _Read(rule, p.hedges, conclusions, aggregate)
 
 
 def _propositions(a: m.Antecedent) -> Iterator[m.Proposition] | None:
@@ -168,7 +160,8 @@ class GaussianProductLayer:
         return np.exp(out, out=out)
 
 
-_Node = tuple[str, Any]  # ("lit", k) | ("not", node) | ("and", nodes) | ("or", nodes)
+# ("lit", k) | ("any", hedges) | ("read", _Read) | ("not", node) | ("and"/"or", nodes)
+_Node = tuple[str, Any]
 
 
 class GeneralLayer:
@@ -183,15 +176,20 @@ class GeneralLayer:
         self.rb = rb
         self.uses: dict[tuple[str, str], int] = {}
         self.literals: dict[tuple[int, tuple[str, ...]], int] = {}
-        self.reads: list[_Read] = []
+        # conditions on outputs: each rule's, and the conclusions on each term so far
+        self.reads: dict[tuple[int, m.Proposition], _Read] = {}
+        self._concluded: dict[tuple[str, str], list[_Conclusion]] = {}
         self.programs = []
-        chained_rules = []
+        chained: list[int] = []
         for r, rule in enumerate(rb.rules):
-            before = len(self.reads)
             self._rule = r
             self.programs.append(self._compile(rule.antecedent))
-            if len(self.reads) > before:
-                chained_rules.append(r)
+            if self.reads and next(reversed(self.reads))[0] == r:
+                chained.append(r)
+            for a in rule.consequents:
+                if a.term is not None:
+                    self._concluded.setdefault((a.output, a.term), []).append(
+                        (r, rule.weight, a.hedges))
         self.operators = [(CONJUNCTIONS[c].apply, DISJUNCTIONS[d].apply)
                           for c, d in map(rb.operators, rb.rules)]
         by_family: dict[str, list[tuple[int, int, tuple[float, ...]]]] = {}
@@ -207,12 +205,13 @@ class GeneralLayer:
         self.literal_use = np.array([use for use, _ in self.literals], dtype=np.intp)
         self.hedged = [(k, hedges) for (_, hedges), k in self.literals.items() if hedges]
         # rules that read outputs go last, in rule order: they read the rows before theirs
-        free = [(r, p) for r, p in enumerate(self.programs) if r not in chained_rules]
+        reading = set(chained)
+        free = [(r, p) for r, p in enumerate(self.programs) if r not in reading]
         singles = [(r, p[1]) for r, p in free if p[0] == "lit"]
         self.single_rules = np.array([r for r, _ in singles], dtype=np.intp)
         self.single_literals = np.array([k for _, k in singles], dtype=np.intp)
         self.compound = [(r, p) for r, p in free if p[0] != "lit"]
-        self.compound += [(r, self.programs[r]) for r in chained_rules]
+        self.compound += [(r, self.programs[r]) for r in chained]
 
     def _compile(self, a: m.Antecedent) -> _Node:
         return m.fold_antecedent(a, self._literal, _negated, _joined)
@@ -221,8 +220,12 @@ class GeneralLayer:
         if a.term == m.ANY:
             return ("any", a.hedges)
         if self.rb.is_output(a.variable):
-            self.reads.append(_read(self.rb, self._rule, a))
-            return ("read", len(self.reads) - 1)
+            # FuzzyLite groups with the output's aggregation, or adds without one
+            aggregate = self.rb.output(a.variable).aggregate or "unbounded_sum"
+            read = _Read(a.hedges, tuple(self._concluded.get((a.variable, a.term), ())),
+                         DISJUNCTIONS[aggregate].apply)
+            self.reads[(self._rule, a)] = read
+            return ("read", read)
         use = self.uses.setdefault((a.variable, a.term), len(self.uses))
         return ("lit", self.literals.setdefault((use, a.hedges), len(self.literals)))
 
@@ -251,7 +254,7 @@ class GeneralLayer:
         if kind == "lit":
             return mu[arg]
         if kind == "read":
-            return self.reads[arg].degree(out)
+            return arg.degree(out)
         if kind == "any":
             one = np.ones(mu.shape[1])
             for hedge in reversed(arg):
@@ -279,7 +282,7 @@ class GeneralLayer:
         """The degree of the condition ``p`` on an output in rule ``rule``, from the rules'
         ``degrees`` (rules, points): what an explanation shows."""
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            return _read(self.rb, rule, p).degree(degrees)
+            return self.reads[(rule, p)].degree(degrees)
 
     def strengths(self, buffer: FloatArray) -> FloatArray:
         return self.degrees(buffer)
