@@ -187,6 +187,11 @@ class Condition:
             return plain if words.count("not") % 2 == 0 else m.Not(plain, span)
         if term.text not in terms:
             kind = "input" if variable.text in self.words.inputs else "output"
+            if kind == "output" and (term.text in self.words.outputs[variable.text][2] or
+                                     term.text in self.words.formulas.get(variable.text, {})):
+                raise self.reader.fail(term, "FR101", f"'{term.text}' of output "
+                                       f"'{variable.text}' is a Linear or Function term: a "
+                                       "condition tests a fuzzy-set or singleton term")
             raise self.reader.fail(term, "FR101", f"unknown term '{term.text}' of {kind} "
                                    f"'{variable.text}'{did_you_mean(term.text, terms)}")
         return m.Proposition(name, terms[term.text], words, span, self.reader.span(variable),

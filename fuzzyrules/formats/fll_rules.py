@@ -140,6 +140,10 @@ class RuleParser:
         name = ref.terms.get(term.text)
         if name is None:
             kind = "output" if variable.text in self.outputs else "input"
+            if kind == "output" and term.text in self.outputs[variable.text].terms:
+                raise self.reader.fail(term, "FR101", f"'{term.text}' of output "
+                                       f"'{variable.text}' is a Linear or Function term: a "
+                                       "condition tests a fuzzy-set or Constant term")
             raise self.reader.fail(term, "FR101", f"unknown term '{term.text}' of {kind} "
                                    f"'{variable.text}'{did_you_mean(term.text, ref.terms)}")
         span = self.reader.span(variable, term)

@@ -260,6 +260,8 @@ def test_a_bad_function_term_is_refused_where_it_is(change: tuple[str, str], mes
      "t.fcl:36:44: FR101 unknown term 'rotten' of input 'food'"),
     (("THEN tip IS average;", "THEN tip IS average WITH 1.5;"),
      "t.fcl:37:58: FR205 rule weight must lie in [0, 1], found 1.5"),
+    (("IF service IS good THEN", "IF tip IS big THEN"),
+     "t.fcl:37:24: FR101 unknown term 'big' of output 'tip'"),
     (("TERM good := (1, 0) (4,1) (6,1) (9,0);", "TERM good := (1, 0) (4,1) (6,2) (9,0);"),
      "t.fcl:14:10: FR202 invalid piecewise() for term 'good': point y values must lie in "
      "[0, 1], found 2"),
@@ -271,6 +273,18 @@ def test_errors_point_into_the_fcl_file(change: tuple[str, str], message: str) -
     with pytest.raises(RuleBaseError) as info:
         fcl.loads(STANDARD.replace(*change), path="t.fcl")
     assert str(info.value).splitlines()[0] == message
+
+
+def test_a_condition_on_an_output_reads_the_rules_before_it() -> None:
+    # FuzzyLite's FclImporter parses each rule with its own rule parser, which takes outputs
+    # in conditions; rule 4 reads 'tip is generous' as rule 3 concluded it: at service 9 (
+    # excellent 1), food 8 (rancid 0, delicious 0.5), rule 3 gives 0.5, so rule 4 does too
+    text = STANDARD.replace("IF NOT (service IS poor) AND food IS delicious THEN tip IS "
+                            "generous", "IF tip IS generous THEN tip IS cheap")
+    rb = fcl.loads(text, path="t.fcl")
+    assert rb.chained
+    # rules 1 and 2 give 0; generous (25) 0.5 from rule 3, cheap (5) 0.5 from rule 4
+    assert rb.compile().evaluate(service=9, food=8)["tip"] == pytest.approx(15.0)
 
 
 # The shape of FuzzyLite's examples/takagi-sugeno/octave/sugeno_tip_calculator.fcl: hedges on

@@ -286,7 +286,9 @@ def test_refusals_name_the_construct_and_its_line(change: tuple[str, str], messa
     ("  rule: if x is low and x is high then y is a\n",
      "t.fll:19:21: FR108 this rule uses 'and', but its rule block has no conjunction (line 18)"),
     ("  rule: if y is b then y is a\n",
-     "t.fll:19:17: FR101 unknown term 'b' of output 'y'"),
+     "t.fll:19:17: FR101 'b' of output 'y' is a Linear or Function term: a condition tests a "
+     "fuzzy-set or Constant term"),
+    ("  rule: if y is c then y is a\n", "t.fll:19:17: FR101 unknown term 'c' of output 'y'"),
     ("  rule: if x is lo then y is a\n",
      "t.fll:19:17: FR101 unknown term 'lo' of input 'x' (did you mean 'low'?)"),
     ("  rule: if x is low then y is a with 2\n",
