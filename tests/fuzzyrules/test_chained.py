@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import fuzzyrules
 from fuzzyrules import RuleBaseError, formats
@@ -127,3 +129,61 @@ def test_hybrid_fitting_refuses_to_tune_a_rule_that_tests_an_output() -> None:
     with pytest.raises(FitError, match="it tests output 'y', whose degree comes from other "
                                        "rules"):
         fit(rb, {"x": x, "z": x}, method="hybrid", outputs=["z"], epochs=2)
+
+
+_TERMS = {"x": ("low", "mid", "high"), "y": ("a", "b", "c"), "m": ("lo", "hi")}
+_HEAD = """input x on [0, 1]:
+    low = ramp(1, 0)
+    mid = triangle(0, 0.5, 1)
+    high = ramp(0, 1)
+
+output y on [0, 10] : weighted_average, default 0{aggregate}:
+    a = singleton(2)
+    b = singleton(5)
+    c = singleton(8)
+output m on [0, 1] : centroid, default nan, resolution 100:
+    lo = triangle(0, 0.25, 0.5)
+    hi = triangle(0.5, 0.75, 1)
+output z : weighted_average, default 0
+
+"""
+
+
+@st.composite
+def _chains(draw: st.DrawFn) -> str:
+    """A random chained rule base: conditions on x, y and m, in one or two blocks."""
+    def proposition() -> str:
+        variable = draw(st.sampled_from(sorted(_TERMS)))
+        hedge = draw(st.sampled_from(["", "very ", "somewhat ", "not "]))
+        return f"{variable} is {hedge}{draw(st.sampled_from(_TERMS[variable]))}"
+
+    lines = []
+    for k in range(draw(st.integers(2, 8))):
+        if k and draw(st.integers(0, 5)) == 0:
+            lines.append(f"block b{k}: and = product, or = probsum")
+        condition = proposition()
+        if draw(st.booleans()):
+            condition += f" {draw(st.sampled_from(['and', 'or']))} {proposition()}"
+        output = draw(st.sampled_from(["y", "m", "z"]))
+        conclusion = f"z = {draw(st.integers(-3, 3))}" if output == "z" else \
+            f"{output} is {draw(st.sampled_from(_TERMS[output]))}"
+        weight = draw(st.sampled_from(["", " with 0.5"]))
+        lines.append(f"if {condition} then {conclusion}{weight}")
+    aggregate = draw(st.sampled_from(["", ", aggregate max", ", aggregate probsum"]))
+    return _HEAD.format(aggregate=aggregate) + "\n".join(lines) + "\n"
+
+
+@settings(deadline=None, max_examples=40)
+@given(_chains())
+def test_random_chains_agree_with_pyfuzzylite(text: str) -> None:
+    fl = pytest.importorskip("fuzzylite")
+    rb = fuzzyrules.loads(text)
+    engine = fl.FllImporter().from_string(formats.dumps(rb, ".fll"))
+    x = np.linspace(0, 1, 41)
+    engine.input_variable("x").value = x
+    engine.process()
+    ours = rb.compile().evaluate(x=x)
+    for name in ("y", "m", "z"):
+        theirs = np.broadcast_to(np.asarray(engine.output_variable(name).value, float), x.shape)
+        np.testing.assert_allclose(ours[name], theirs, rtol=0, atol=1e-9, equal_nan=True,
+                                   err_msg=f"{name}\n{text}")
