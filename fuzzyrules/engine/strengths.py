@@ -9,6 +9,7 @@ one numpy expression per rule.
 from __future__ import annotations
 
 from collections.abc import Iterator
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
@@ -46,8 +47,34 @@ class Layer(Protocol):
 
 
 def choose_layer(rb: RuleBase) -> Layer:
-    fast = GaussianProductLayer.build(rb)
+    fast = GaussianProductLayer.build(rb) if not rb.chained else None
     return fast if fast is not None else GeneralLayer(rb)
+
+
+_Conclusion = tuple[int, float, tuple[str, ...]]  # (rule, weight, hedges)
+
+
+@dataclass(frozen=True)
+class _Read:
+    """A condition ``output is [hedges] term``: FuzzyLite's activation degree of that term so
+    far, the ``conclusions`` on it of the rules before, their weighted, hedged strengths
+    folded by ``aggregate`` (FuzzyLite's grouped terms), then the condition's ``hedges``."""
+
+    hedges: tuple[str, ...]
+    conclusions: tuple[_Conclusion, ...]
+    aggregate: NormFn
+
+    def degree(self, out: FloatArray) -> FloatArray:
+        """The hedged degree from the earlier rows of ``out`` (rules, points)."""
+        total = np.zeros(out.shape[1])
+        for rule, weight, hedges in self.conclusions:
+            w = out[rule] * weight
+            for hedge in reversed(hedges):
+                w = HEDGES[hedge].apply(w)
+            total = self.aggregate(total, w)
+        for hedge in reversed(self.hedges):
+            total = HEDGES[hedge].apply(total)
+        return total
 
 
 def _propositions(a: m.Antecedent) -> Iterator[m.Proposition] | None:
@@ -133,7 +160,8 @@ class GaussianProductLayer:
         return np.exp(out, out=out)
 
 
-_Node = tuple[str, Any]  # ("lit", k) | ("not", node) | ("and", nodes) | ("or", nodes)
+# ("lit", k) | ("any", hedges) | ("read", _Read) | ("not", node) | ("and"/"or", nodes)
+_Node = tuple[str, Any]
 
 
 class GeneralLayer:
@@ -145,9 +173,23 @@ class GeneralLayer:
 
     def __init__(self, rb: RuleBase) -> None:
         index = {v.name: i for i, v in enumerate(rb.inputs)}
+        self.rb = rb
         self.uses: dict[tuple[str, str], int] = {}
         self.literals: dict[tuple[int, tuple[str, ...]], int] = {}
-        self.programs = [self._compile(rule.antecedent) for rule in rb.rules]
+        # conditions on outputs: each rule's, and the conclusions on each term so far
+        self.reads: dict[tuple[int, m.Proposition], _Read] = {}
+        self._concluded: dict[tuple[str, str], list[_Conclusion]] = {}
+        self.programs = []
+        chained: list[int] = []
+        for r, rule in enumerate(rb.rules):
+            self._rule = r
+            self.programs.append(self._compile(rule.antecedent))
+            if self.reads and next(reversed(self.reads))[0] == r:
+                chained.append(r)
+            for a in rule.consequents:
+                if a.term is not None:
+                    self._concluded.setdefault((a.output, a.term), []).append(
+                        (r, rule.weight, a.hedges))
         self.operators = [(CONJUNCTIONS[c].apply, DISJUNCTIONS[d].apply)
                           for c, d in map(rb.operators, rb.rules)]
         by_family: dict[str, list[tuple[int, int, tuple[float, ...]]]] = {}
@@ -162,10 +204,14 @@ class GeneralLayer:
         ]
         self.literal_use = np.array([use for use, _ in self.literals], dtype=np.intp)
         self.hedged = [(k, hedges) for (_, hedges), k in self.literals.items() if hedges]
-        singles = [(r, p[1]) for r, p in enumerate(self.programs) if p[0] == "lit"]
+        # rules that read outputs go last, in rule order: they read the rows before theirs
+        reading = set(chained)
+        free = [(r, p) for r, p in enumerate(self.programs) if r not in reading]
+        singles = [(r, p[1]) for r, p in free if p[0] == "lit"]
         self.single_rules = np.array([r for r, _ in singles], dtype=np.intp)
         self.single_literals = np.array([k for _, k in singles], dtype=np.intp)
-        self.compound = [(r, p) for r, p in enumerate(self.programs) if p[0] != "lit"]
+        self.compound = [(r, p) for r, p in free if p[0] != "lit"]
+        self.compound += [(r, self.programs[r]) for r in chained]
 
     def _compile(self, a: m.Antecedent) -> _Node:
         return m.fold_antecedent(a, self._literal, _negated, _joined)
@@ -173,6 +219,13 @@ class GeneralLayer:
     def _literal(self, a: m.Proposition) -> _Node:
         if a.term == m.ANY:
             return ("any", a.hedges)
+        if self.rb.is_output(a.variable):
+            # FuzzyLite groups with the output's aggregation, or adds without one
+            aggregate = self.rb.output(a.variable).aggregate or "unbounded_sum"
+            read = _Read(a.hedges, tuple(self._concluded.get((a.variable, a.term), ())),
+                         DISJUNCTIONS[aggregate].apply)
+            self.reads[(self._rule, a)] = read
+            return ("read", read)
         use = self.uses.setdefault((a.variable, a.term), len(self.uses))
         return ("lit", self.literals.setdefault((use, a.hedges), len(self.literals)))
 
@@ -195,21 +248,24 @@ class GeneralLayer:
             literals[k] = mu
         return literals
 
-    def _run(self, node: _Node, mu: FloatArray, ops: tuple[NormFn, NormFn]) -> FloatArray:
+    def _run(self, node: _Node, mu: FloatArray, ops: tuple[NormFn, NormFn], out: FloatArray
+             ) -> FloatArray:
         kind, arg = node
         if kind == "lit":
             return mu[arg]
+        if kind == "read":
+            return arg.degree(out)
         if kind == "any":
             one = np.ones(mu.shape[1])
             for hedge in reversed(arg):
                 one = HEDGES[hedge].apply(one)
             return one
         if kind == "not":
-            return 1.0 - self._run(arg, mu, ops)
+            return 1.0 - self._run(arg, mu, ops, out)
         fold = ops[0] if kind == "and" else ops[1]
-        result = self._run(arg[0], mu, ops)
+        result = self._run(arg[0], mu, ops, out)
         for operand in arg[1:]:
-            result = fold(result, self._run(operand, mu, ops))
+            result = fold(result, self._run(operand, mu, ops, out))
         return result
 
     def degrees(self, block: FloatArray) -> FloatArray:
@@ -219,8 +275,14 @@ class GeneralLayer:
             out = np.empty((len(self.programs), block.shape[1]))
             out[self.single_rules] = mu[self.single_literals]
             for r, program in self.compound:
-                out[r] = self._run(program, mu, self.operators[r])
+                out[r] = self._run(program, mu, self.operators[r], out)
         return out
+
+    def read(self, rule: int, p: m.Proposition, degrees: FloatArray) -> FloatArray:
+        """The degree of the condition ``p`` on an output in rule ``rule``, from the rules'
+        ``degrees`` (rules, points): what an explanation shows."""
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            return self.reads[(rule, p)].degree(degrees)
 
     def strengths(self, buffer: FloatArray) -> FloatArray:
         return self.degrees(buffer)

@@ -18,7 +18,7 @@ from fuzzyrules import formats
 from fuzzyrules.formats import ExportError
 from tests.conftest import RULEBASES
 from tests.fuzzyrules import foreign_tools as tools
-from tests.fuzzyrules.test_conformance import LOADED, dataset
+from tests.fuzzyrules.test_conformance import CHAINED, FUZZY, LOADED, dataset
 
 ROOT = Path(__file__).parent / "conformance"
 ORIGINALS = sorted((ROOT / "original" / "takagi-sugeno").rglob("*.fld"))
@@ -111,6 +111,23 @@ def test_fuzzylite_cpp_reads_our_export_with_the_same_numbers(path: Path, kind: 
 
 
 @needs_fuzzylite
+@pytest.mark.parametrize("name", CHAINED)
+def test_fuzzylite_cpp_reads_our_chained_rules_as_we_do(name: str) -> None:
+    # a condition on an output reads the activation earlier rules gave its term, in C++ 6.0
+    # as in pyfuzzylite 8; laundry's Detergent (mean of maximum, no condition on an output)
+    # is left out: on its two-plateau sets C++ 6.0 gives another value than pyfuzzylite 8,
+    # whose dataset this engine reproduces
+    path = next(p for p in FUZZY if p.name == name)
+    rb = fuzzyrules.load(path)
+    rows = dataset(path)[1][::4, :len(rb.inputs)]
+    theirs = tools.fuzzylite(export(rb, ".fll"), "fll", rows, len(rb.outputs))
+    mine = ours(rb, rows)
+    for j, output in enumerate(rb.outputs):
+        if output.name != "Detergent":
+            assert_agree(mine[:, j], theirs[:, j], np.ones(len(rows), bool), output.name)
+
+
+@needs_fuzzylite
 def test_fuzzylite_cpp_skips_activations_at_its_threshold() -> None:
     # why rows are left out above: one rule at 1e-7, FuzzyLite C++ gives the default (NaN),
     # this engine the rule's value
@@ -172,6 +189,19 @@ def test_octave_evalfis_reads_our_fis_export_with_the_same_numbers(path: Path) -
         # of the range; that is the only place Octave may give NaN
         assert not np.isnan(theirs[fired[j], j]).any(), output.name
         assert_agree(mine[:, j], theirs[:, j], fired[j], output.name)
+
+
+@needs_octave
+def test_octave_cannot_evaluate_fuzzylites_tsukamoto_and_hybrid_fis() -> None:
+    # why our .fis writer refuses them: Octave evaluates every Type but 'mamdani' as Sugeno,
+    # calling an output MF that is not constant or linear as mf(params, inputs)
+    jobs = [((ROOT / "fuzzylite" / d / f).read_text(encoding="utf-8"), rows) for d, f, rows in (
+        ("tsukamoto", "tsukamoto.fis", np.array([[0.5]])),
+        ("hybrid", "tipper.fis", np.array([[5.0, 5.0]])))]
+    tsukamoto, hybrid = tools.octave_evalfis(jobs)
+    assert isinstance(tsukamoto, str) and "@rampmf" in tsukamoto
+    assert isinstance(hybrid, str) and "trapmf's second argument must be a parameter vector" \
+        in hybrid
 
 
 @needs_octave
