@@ -119,8 +119,11 @@ def cell_widths(spec: CameraSpec | None = None) -> FloatArray:
 def _from_left(obstacle: FloatArray) -> BoolArray:
     """(5, 5) bool: each cell's obstacle lies against its left side (its left neighbour holds
     at least as much as its right; beyond the view's border lies what the border cell shows)."""
-    padded = np.pad(obstacle, ((0, 0), (1, 1)), mode="edge")
-    return np.asarray(padded[:, :-2] >= padded[:, 2:])
+    left = np.empty(obstacle.shape, dtype=bool)
+    np.greater_equal(obstacle[:, :-2], obstacle[:, 2:], out=left[:, 1:-1])
+    np.greater_equal(obstacle[:, 0], obstacle[:, 1], out=left[:, 0])
+    np.greater_equal(obstacle[:, -2], obstacle[:, -1], out=left[:, -1])
+    return left
 
 
 def obstacle_reach(obstacle: FloatArray, expansion: float,
@@ -147,15 +150,17 @@ def obstacle_reach(obstacle: FloatArray, expansion: float,
     return np.asarray(np.maximum(drawn - np.maximum(grown - inner, 0.0), 0.0))
 
 
-def obstacle_edges(obstacle: FloatArray, expansion: float,
-                   spec: CameraSpec | None = None) -> FloatArray:
+def obstacle_edges(obstacle: FloatArray, expansion: float, spec: CameraSpec | None = None,
+                   reach: FloatArray | None = None) -> FloatArray:
     """(5, 5, 2) floor points (forward, left): per cell, the inner edge of its obstacle laid
     against the side whose neighbour holds more obstacle (the left on a tie), as a jamb fills
     a door's side cells from outside in; beyond the view's border lies what its border cell
-    shows. The expansion is taken off (`obstacle_reach`)."""
+    shows. The expansion is taken off (`obstacle_reach`; ``reach`` is that of this view when
+    the caller has measured it already, so a decision measures its view once)."""
     centres, widths = _floor(spec or CameraSpec())
     lateral = centres[:, :, 1]
-    reach = obstacle_reach(obstacle, expansion, spec)
+    if reach is None:
+        reach = obstacle_reach(obstacle, expansion, spec)
     edge = np.where(_from_left(obstacle), lateral + widths / 2 - reach,
                     lateral - widths / 2 + reach)
     return np.stack([centres[:, :, 0], edge], axis=-1)

@@ -42,6 +42,8 @@ NARROWING = 0.05
 
 NEAR_AHEAD, NEAR_LEFT, NEAR_RIGHT = _near_rows()
 """Where the cells of rows 3 and 4 lie on the floor (about 0.24 and 0.14 m ahead)."""
+_MIDDLES = (NEAR_LEFT + NEAR_RIGHT) / 2
+_WIDTHS = NEAR_LEFT - NEAR_RIGHT
 
 
 def body_intrusion(obstacle: FloatArray, phi: float, expansion: float = 0.0) -> FloatArray:
@@ -59,16 +61,14 @@ def body_intrusion(obstacle: FloatArray, phi: float, expansion: float = 0.0) -> 
 def _intrusion(reach: FloatArray, phi: float) -> FloatArray:
     """`body_intrusion` from the near rows' ``reach`` (2, 5), which depends on the view alone
     and is computed once for every heading a decision tries."""
-    middles = (NEAR_LEFT + NEAR_RIGHT) / 2
     # at most the outer cells' middles: a sharp turn walks (careful) little or not at all
-    centre = np.clip(NEAR_AHEAD * np.tan(np.clip(phi, -1.5, 1.5)), middles[:, 4],
-                     middles[:, 0])[:, None]
-    width = NEAR_LEFT - NEAR_RIGHT
-    left_of_body = middles >= centre
+    centre = np.clip(NEAR_AHEAD * np.tan(np.clip(phi, -1.5, 1.5)), _MIDDLES[:, 4],
+                     _MIDDLES[:, 0])[:, None]
+    left_of_body = centre <= _MIDDLES
     # the obstacle packed at the cell's far edge; the free part between it and the body
     gap = np.where(left_of_body, NEAR_LEFT - (centre + NAO.radius),
                    (centre - NAO.radius) - NEAR_RIGHT)
-    return np.asarray(np.maximum(0.0, reach - np.maximum(gap, 0.0)) / width)
+    return np.asarray(np.maximum(0.0, reach - np.maximum(gap, 0.0)) / _WIDTHS)
 
 
 def heading_cells(heading: fuzzyrules.Engine) -> BoolArray:
@@ -141,10 +141,12 @@ class HeadingStep:
             phi = self._stronger_side(normalised, goal_bearing(o), phi)
         if self.guard is not None:
             phi = self.guard.limit(o.grid, phi)
+        # the view's obstacle edges, measured once for the memory and every heading tried
+        view_reach = None if c.step_limit is None and self.memory is None \
+            else obstacle_reach(o.grid.obstacle, o.grid.expansion)
         if self.memory is not None:
-            self.memory.see(o.grid, o.x, o.y, o.yaw)
-        reach = None if c.step_limit is None \
-            else obstacle_reach(o.grid.obstacle, o.grid.expansion)[3:]
+            self.memory.see(o.grid, o.x, o.y, o.yaw, view_reach)
+        reach = None if c.step_limit is None or view_reach is None else view_reach[3:]
         if self._unsafe(o, reach, phi):
             narrower = self._narrower_safe_heading(o, reach, phi)
             if narrower is None:

@@ -88,9 +88,11 @@ class MDPPlanner:
     _progress: Progress = field(init=False, repr=False)
     _path: PathMemory | None = field(default=None, init=False, repr=False)
     _step: HeadingStep | NearCells = field(init=False, repr=False)
+    _declared: frozenset[str] = field(init=False, repr=False)  # the reward file's inputs
 
     def __post_init__(self) -> None:
         c = self.config
+        self._declared = frozenset(v.name for v in self.reward.rule_base.inputs)
         if c.action == "heading" and self.heading is None:
             raise ValueError("action heading needs the heading rule file")
         self.value_iteration = ValueIteration(gamma=c.gamma, sweeps=c.sweeps, cap=c.cap)
@@ -119,7 +121,9 @@ class MDPPlanner:
         """What the reward file is given for ``grid``, by input name; ``target=False`` hides
         the target. A file that declares ``stalled`` gets how long the robot has made no
         progress, one that declares ``visited`` how near each cell is to ground walked before."""
-        extra = {name: value for name, value in (("stalled", self._stalled),
+        # `stalled` as a plane like the others: inputs of one shape take the engine's
+        # quickest way in
+        extra = {name: value for name, value in (("stalled", np.full(SHAPE, self._stalled)),
                                                  ("visited", self._visited))
                  if self._wants(name)}
         return {"obstacle": grid.obstacle, "danger": grid.danger, "free": grid.free,
@@ -131,7 +135,7 @@ class MDPPlanner:
         return np.asarray(out, dtype=float)
 
     def _wants(self, name: str) -> bool:
-        return any(v.name == name for v in self.reward.rule_base.inputs)
+        return name in self._declared
 
     def reward_map(self, observation: Observation) -> FloatArray:
         """The cell rewards, with the sub-target's bonus when the target is out of view."""

@@ -37,23 +37,29 @@ class ObstacleMemory:
     # `frames` steps of odometry
     clearance: float = NAO.radius + 0.01
     _points: deque[FloatArray] = field(default_factory=deque, repr=False)
+    _all: FloatArray = field(default_factory=lambda: np.zeros((0, 2)), repr=False)
+    """`_points` as one array, for `safe`"""
 
     def reset(self) -> None:
         self._points.clear()
+        self._all = np.zeros((0, 2))
 
-    def see(self, grid: ViewGrid, x: float, y: float, yaw: float) -> None:
-        """Remember this view's obstacle cells (the inner edges of their obstacle)."""
+    def see(self, grid: ViewGrid, x: float, y: float, yaw: float,
+            reach: FloatArray | None = None) -> None:
+        """Remember this view's obstacle cells (the inner edges of their obstacle); ``reach``
+        is the view's `obstacle_reach` when the caller has measured it already."""
         obstacle = grid.obstacle
-        local = obstacle_edges(obstacle, grid.expansion)[obstacle >= self.threshold]
+        local = obstacle_edges(obstacle, grid.expansion, reach=reach)[obstacle >= self.threshold]
         c, s = math.cos(yaw), math.sin(yaw)
         world = local @ np.array([[c, s], [-s, c]]) + np.array([x, y])
         self._points.append(world)
         while len(self._points) > self.frames:
             self._points.popleft()
+        self._all = np.concatenate(list(self._points))
 
     def safe(self, decision: Move, x: float, y: float, yaw: float) -> bool:
         """Whether the step's end (and its middle) keeps the robot clear of remembered points."""
-        points = np.concatenate(list(self._points)) if self._points else np.zeros((0, 2))
+        points = self._all
         if not len(points) or not (decision.forward or decision.left):
             return True
         c, s = math.cos(yaw), math.sin(yaw)
