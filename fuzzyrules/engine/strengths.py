@@ -138,7 +138,9 @@ _Node = tuple[str, Any]  # ("lit", k) | ("not", node) | ("and", nodes) | ("or", 
 
 class GeneralLayer:
     """Any antecedent. Memberships are computed once per (input, term), one kernel call per
-    family for all its terms; hedges once per literal; then one expression per rule."""
+    family for all its terms; hedges once per literal; then the rules that join literals with
+    one norm (``a and b and c``), a group of rules per norm and length at once, and one
+    expression per other rule."""
 
     name = "general"
     extra = 0
@@ -157,7 +159,9 @@ class GeneralLayer:
             by_family.setdefault(term.family, []).append((use, index[variable], term.params))
         self.families = [
             (FAMILIES[family], np.array([u for u, _, _ in items], dtype=np.intp),
-             np.array([i for _, i, _ in items], dtype=np.intp), [p for _, _, p in items])
+             np.array([i for _, i, _ in items], dtype=np.intp), [p for _, _, p in items],
+             np.array([p for _, _, p in items]).T[:, :, None]  # (params, terms, 1)
+             if FAMILIES[family].batchable else None)
             for family, items in by_family.items()
         ]
         self.literal_use = np.array([use for use, _ in self.literals], dtype=np.intp)
@@ -165,7 +169,7 @@ class GeneralLayer:
         singles = [(r, p[1]) for r, p in enumerate(self.programs) if p[0] == "lit"]
         self.single_rules = np.array([r for r, _ in singles], dtype=np.intp)
         self.single_literals = np.array([k for _, k in singles], dtype=np.intp)
-        self.compound = [(r, p) for r, p in enumerate(self.programs) if p[0] != "lit"]
+        self.flat, self.compound = _flat_groups(rb, self.programs)
 
     def _compile(self, a: m.Antecedent) -> _Node:
         return m.fold_antecedent(a, self._literal, _negated, _joined)
@@ -180,9 +184,8 @@ class GeneralLayer:
         """(literals, points): each literal's hedged membership degree."""
         n = block.shape[1]
         uses = np.empty((len(self.uses), n))
-        for family, rows, inputs, params in self.families:
-            if family.batchable:
-                columns = np.array(params).T[:, :, None]  # (params, terms, 1)
+        for family, rows, inputs, params, columns in self.families:
+            if columns is not None:  # a batchable family
                 uses[rows] = family.kernel(block[inputs], *columns)
             else:
                 for row, i, p in zip(rows, inputs, params, strict=True):
@@ -218,6 +221,12 @@ class GeneralLayer:
             mu = self._memberships(block)
             out = np.empty((len(self.programs), block.shape[1]))
             out[self.single_rules] = mu[self.single_literals]
+            for fold, rules, literals in self.flat:
+                # folded left to right as `_run` folds one rule: the same numbers
+                result = mu[literals[:, 0]]
+                for j in range(1, literals.shape[1]):
+                    result = fold(result, mu[literals[:, j]])
+                out[rules] = result
             for r, program in self.compound:
                 out[r] = self._run(program, mu, self.operators[r])
         return out
@@ -227,3 +236,25 @@ class GeneralLayer:
 
     def point(self, x: list[float]) -> FloatArray:
         return self.degrees(np.array(x)[:, None])[:, 0]
+
+
+def _flat_groups(rb: RuleBase, programs: list[_Node]
+                 ) -> tuple[list[tuple[NormFn, Any, Any]], list[tuple[int, _Node]]]:
+    """The rules whose antecedent joins literals with one norm, grouped by that norm and the
+    number of literals: (norm, rules (g,), literals (g, length)) per group; and the rules left,
+    with their programs."""
+    groups: dict[tuple[str, str, int], list[tuple[int, list[int]]]] = {}
+    rest = []
+    for r, (kind, arg) in enumerate(programs):
+        if kind == "lit":
+            continue
+        if kind in ("and", "or") and arg and all(node[0] == "lit" for node in arg):
+            norm = rb.operators(rb.rules[r])[0 if kind == "and" else 1]
+            groups.setdefault((kind, norm, len(arg)), []).append((r, [k for _, k in arg]))
+        else:
+            rest.append((r, (kind, arg)))
+    flat = [((CONJUNCTIONS if kind == "and" else DISJUNCTIONS)[norm].apply,
+             np.array([r for r, _ in members], dtype=np.intp),
+             np.array([k for _, k in members], dtype=np.intp))
+            for (kind, norm, _), members in groups.items()]
+    return flat, rest
