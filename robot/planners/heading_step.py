@@ -44,6 +44,7 @@ NEAR_AHEAD, NEAR_LEFT, NEAR_RIGHT = _near_rows()
 """Where the cells of rows 3 and 4 lie on the floor (about 0.24 and 0.14 m ahead)."""
 _MIDDLES = (NEAR_LEFT + NEAR_RIGHT) / 2
 _WIDTHS = NEAR_LEFT - NEAR_RIGHT
+_OUTER = _MIDDLES[:, 4], _MIDDLES[:, 0]  # the rightmost and leftmost cells' middles
 
 
 def body_intrusion(obstacle: FloatArray, phi: float, expansion: float = 0.0) -> FloatArray:
@@ -62,8 +63,9 @@ def _intrusion(reach: FloatArray, phi: float) -> FloatArray:
     """`body_intrusion` from the near rows' ``reach`` (2, 5), which depends on the view alone
     and is computed once for every heading a decision tries."""
     # at most the outer cells' middles: a sharp turn walks (careful) little or not at all
-    centre = np.clip(NEAR_AHEAD * np.tan(np.clip(phi, -1.5, 1.5)), _MIDDLES[:, 4],
-                     _MIDDLES[:, 0])[:, None]
+    # (ufuncs rather than np.clip, whose wrappers cost more than these ten numbers)
+    ahead = NEAR_AHEAD * np.tan(min(max(phi, -1.5), 1.5))
+    centre = np.minimum(np.maximum(ahead, _OUTER[0]), _OUTER[1])[:, None]
     left_of_body = centre <= _MIDDLES
     # the obstacle packed at the cell's far edge; the free part between it and the body
     gap = np.where(left_of_body, NEAR_LEFT - (centre + NAO.radius),
