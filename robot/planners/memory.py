@@ -82,14 +82,16 @@ class PathMemory:
     """
 
     radius: float = 0.15
-    _walked: list[tuple[float, float]] = field(default_factory=list, repr=False)
+    # the positions so far are the first `_count` rows; the array doubles when full
+    _walked: FloatArray = field(default_factory=lambda: np.empty((64, 2)), repr=False)
+    _count: int = field(default=0, repr=False)
     _centres: FloatArray = field(default_factory=cell_ground_points, repr=False)
 
     def visited(self, x: float, y: float, yaw: float) -> FloatArray:
         """(5, 5) in [0, 1]: how near each cell of this view is to ground walked before;
         then this position joins the walked ground."""
         out = np.zeros(self._centres.shape[:2])
-        walked = np.array(self._walked).reshape(-1, 2)
+        walked = self._walked[:self._count]
         if len(walked):
             walked = walked[np.hypot(walked[:, 0] - x, walked[:, 1] - y) >= self.radius]
         if len(walked):
@@ -97,6 +99,9 @@ class PathMemory:
             cells = self._centres.reshape(-1, 2) @ np.array([[c, s], [-s, c]]) + (x, y)
             nearest = np.min(np.hypot(*(cells[:, None, :] - walked[None]).transpose(2, 0, 1)),
                              axis=1)
-            out = np.clip(1 - nearest / self.radius, 0, 1).reshape(out.shape)
-        self._walked.append((x, y))
+            out = np.minimum(np.maximum(1 - nearest / self.radius, 0.0), 1.0).reshape(out.shape)
+        if self._count == len(self._walked):
+            self._walked = np.concatenate([self._walked, np.empty_like(self._walked)])
+        self._walked[self._count] = x, y
+        self._count += 1
         return out
