@@ -69,9 +69,10 @@ class ValueIteration:
         q = np.empty(actions * n)
         v = np.zeros_like(r)
         backup = np.empty_like(r)
+        by_action = q.reshape(actions, n)
         for _ in range(self.sweeps):
             np.matmul(stacked, v, out=q)
-            np.max(q.reshape(actions, n), axis=0, out=backup)
+            np.maximum.reduce(by_action, axis=0, out=backup)  # np.max without its wrapper
             backup += r
             if self.cap is not None:
                 np.minimum(backup, self.cap, out=backup)

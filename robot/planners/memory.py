@@ -63,12 +63,12 @@ class ObstacleMemory:
         if not len(points) or not (decision.forward or decision.left):
             return True
         c, s = math.cos(yaw), math.sin(yaw)
+        ends = []  # the step's middle and end
         for fraction in (0.5, 1.0):
             fx, fy = decision.forward * fraction, decision.left * fraction
-            end = np.array([x + c * fx - s * fy, y + s * fx + c * fy])
-            if np.min(np.hypot(*(points - end).T)) < self.clearance:
-                return False
-        return True
+            ends.append((x + c * fx - s * fy, y + s * fx + c * fy))
+        gaps = points[:, None, :] - np.array(ends)
+        return bool(np.hypot(gaps[:, :, 0], gaps[:, :, 1]).min() >= self.clearance)
 
 
 @dataclass
