@@ -223,9 +223,10 @@ class GeneralLayer:
             out[self.single_rules] = mu[self.single_literals]
             for fold, rules, literals in self.flat:
                 # folded left to right as `_run` folds one rule: the same numbers
-                result = mu[literals[:, 0]]
+                operands = mu[literals]  # (rules, length, points)
+                result = operands[:, 0]
                 for j in range(1, literals.shape[1]):
-                    result = fold(result, mu[literals[:, j]])
+                    result = fold(result, operands[:, j])
                 out[rules] = result
             for r, program in self.compound:
                 out[r] = self._run(program, mu, self.operators[r])
