@@ -4,7 +4,9 @@ Frames are the simulator's own: the bottom camera along a fuzzy-mdp walk of fig1
 danger, the target), packed to YUYV as the robot gets them. A decision is the vision pipeline
 plus the planner's ``decide``; each figure is the median over every frame of the walk, best of
 several rounds (other processes may share the machine). A profile splits fuzzy-mdp's time into
-its stages. Prints markdown; run with ``python bench/decision.py [--quick]``.
+its stages; its first row is the planner alone, vision done beforehand, which the vision's
+thread pools on a busy machine do not blur. Prints markdown; run with
+``python bench/decision.py [--quick]``.
 """
 
 from __future__ import annotations
@@ -88,7 +90,14 @@ def profile(planner: MDPPlanner, vision: VisionPipeline, yuyv: list[np.ndarray],
     values = [planner.value_iteration.run(r) for r in rewards]
     normal = [normalise(v, mask) for v in values]
     n = len(yuyv)
+
+    def decide(k: int) -> object:
+        if not k:  # each round walks the frames from a fresh episode's state
+            planner.reset()
+        return planner.decide(views[k])
+
     return {
+        "planner (all of `decide`)": median_ms(decide, n, rounds),
         "vision": median_ms(lambda k: vision.process(yuyv[k]), n, rounds),
         "reward (Table 5, 25 cells)": median_ms(lambda k: planner.reward_map(views[k]), n,
                                                 rounds),
