@@ -3,7 +3,9 @@
 Frames are the simulator's own: the bottom camera along a fuzzy-mdp walk of fig17 (obstacles,
 danger, the target), packed to YUYV as the robot gets them. A decision is the vision pipeline
 plus the planner's ``decide``; each figure is the median over every frame of the walk, best of
-several rounds (other processes may share the machine). A profile splits fuzzy-mdp's time into
+several rounds (other processes may share the machine), in wall time and in the process's CPU
+time: a decision of 2 ms that loses the core to another process waits a scheduler tick (4 ms),
+which the wall time shows and the CPU time does not. A profile splits fuzzy-mdp's time into
 its stages; its first row is the planner alone, vision done beforehand, which the vision's
 thread pools on a busy machine do not blur. Prints markdown; run with
 ``python bench/decision.py [--quick]``.
@@ -66,14 +68,15 @@ def _decider(vision: VisionPipeline, planner: Planner, yuyv: list[np.ndarray],
     return decide
 
 
-def median_ms(fn: Callable[[int], object], count: int, rounds: int) -> float:
+def median_ms(fn: Callable[[int], object], count: int, rounds: int,
+              clock: Callable[[], float] = time.perf_counter) -> float:
     best = float("inf")
     for _ in range(rounds):
         samples = []
         for k in range(count):
-            start = time.perf_counter()
+            start = clock()
             fn(k)
-            samples.append(time.perf_counter() - start)
+            samples.append(clock() - start)
         best = min(best, statistics.median(samples))
     return best * 1e3
 
@@ -117,14 +120,16 @@ def main() -> int:
     vision = VisionPipeline(load_vision_config())
     scenario = load_scenario(ROOT / "robot" / "scenarios" / "fig17.yaml")
     table: dict[str, dict[str, float]] = {p: {} for p in PLANNERS}
+    cpu_time: dict[str, dict[str, float]] = {p: {} for p in PLANNERS}
     profiles = {}
     for resolution in RESOLUTIONS:
         yuyv, obs = frames(resolution)
         for name in PLANNERS:
-            planner = make_planner(name, scenario=scenario)
-            planner.reset()
-            table[name][resolution] = median_ms(_decider(vision, planner, yuyv, obs),
-                                                len(yuyv), rounds)
+            for found, clock in ((table, time.perf_counter), (cpu_time, time.process_time)):
+                planner = make_planner(name, scenario=scenario)
+                planner.reset()
+                found[name][resolution] = median_ms(_decider(vision, planner, yuyv, obs),
+                                                    len(yuyv), rounds, clock)
         fuzzy = make_planner("fuzzy-mdp")
         assert isinstance(fuzzy, MDPPlanner)
         profiles[resolution] = profile(fuzzy, vision, yuyv, obs, rounds)
@@ -132,12 +137,16 @@ def main() -> int:
     print(f"Machine: {cpu}, {os.cpu_count()} cores, Python {platform.python_version()}, "
           f"numpy {np.__version__}; {len(yuyv)} frames of a fig17 walk, best of {rounds} "
           "rounds of medians.\n")
-    print("| planner | " + " | ".join(RESOLUTIONS) + " |")
-    print("|---|" + "---:|" * len(RESOLUTIONS))
-    for name in PLANNERS:
-        print(f"| {name} | " + " | ".join(f"{table[name][r]:.3f} ms" for r in RESOLUTIONS)
-              + " |")
-    print("\nfuzzy-mdp, where the time goes (median ms per decision):\n")
+    for title, found in (("Wall time", table), ("CPU time of the process (its threads "
+                                                 "included)", cpu_time)):
+        print(f"{title}, median per decision:\n")
+        print("| planner | " + " | ".join(RESOLUTIONS) + " |")
+        print("|---|" + "---:|" * len(RESOLUTIONS))
+        for name in PLANNERS:
+            print(f"| {name} | " + " | ".join(f"{found[name][r]:.3f} ms" for r in RESOLUTIONS)
+                  + " |")
+        print()
+    print("fuzzy-mdp, where the time goes (median ms per decision, wall time):\n")
     print("| stage | " + " | ".join(RESOLUTIONS) + " |")
     print("|---|" + "---:|" * len(RESOLUTIONS))
     for stage in profiles[RESOLUTIONS[0]]:

@@ -31,6 +31,16 @@ rule hard: if a is t and b is t then y = 6
 """
 
 
+def _each_rule_is_its_tree(layer: GeneralLayer, block: np.ndarray) -> None:
+    """Every rule's degree equals its own antecedent tree's, walked alone (`_run`)."""
+    degrees = layer.degrees(block)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        mu = layer._memberships(block)
+        for r, program in enumerate(layer.programs):
+            np.testing.assert_array_equal(degrees[r], layer._run(program, mu,
+                                                                 layer.operators[r]))
+
+
 def _hamacher(x: float, y: float) -> float:
     return x * y / (x + y - x * y)
 
@@ -55,12 +65,7 @@ def test_grouped_degrees_are_each_rule_s_own_tree_bit_for_bit(system: System, se
     layer = GeneralLayer(rb)
     rng = np.random.default_rng(seed)
     block = np.array([rng.uniform(*system.universes[v.name], 64) for v in rb.inputs])
-    degrees = layer.degrees(block)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        mu = layer._memberships(block)
-        for r, program in enumerate(layer.programs):
-            np.testing.assert_array_equal(degrees[r], layer._run(program, mu,
-                                                                 layer.operators[r]))
+    _each_rule_is_its_tree(layer, block)
 
 
 NORMS = ("product", "min", "einstein_product", "hamacher_product", "bounded_difference")
@@ -91,10 +96,5 @@ def long_conjunctions(draw: st.DrawFn) -> str:
 def test_long_conjunctions_fold_in_the_rule_s_order(text: str, seed: int) -> None:
     layer = GeneralLayer(fuzzyrules.loads(text))
     block = np.random.default_rng(seed).random((4, 64))
-    degrees = layer.degrees(block)
     assert not layer.compound
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        mu = layer._memberships(block)
-        for r, program in enumerate(layer.programs):
-            np.testing.assert_array_equal(degrees[r], layer._run(program, mu,
-                                                                 layer.operators[r]))
+    _each_rule_is_its_tree(layer, block)
