@@ -37,32 +37,38 @@ class ObstacleMemory:
     # `frames` steps of odometry
     clearance: float = NAO.radius + 0.01
     _points: deque[FloatArray] = field(default_factory=deque, repr=False)
+    _all: FloatArray = field(default_factory=lambda: np.zeros((0, 2)), repr=False)
+    """`_points` as one array, for `safe`"""
 
     def reset(self) -> None:
         self._points.clear()
+        self._all = np.zeros((0, 2))
 
-    def see(self, grid: ViewGrid, x: float, y: float, yaw: float) -> None:
-        """Remember this view's obstacle cells (the inner edges of their obstacle)."""
+    def see(self, grid: ViewGrid, x: float, y: float, yaw: float,
+            reach: FloatArray | None = None) -> None:
+        """Remember this view's obstacle cells (the inner edges of their obstacle); ``reach``
+        is the view's `obstacle_reach` when the caller has measured it already."""
         obstacle = grid.obstacle
-        local = obstacle_edges(obstacle, grid.expansion)[obstacle >= self.threshold]
+        local = obstacle_edges(obstacle, grid.expansion, reach=reach)[obstacle >= self.threshold]
         c, s = math.cos(yaw), math.sin(yaw)
         world = local @ np.array([[c, s], [-s, c]]) + np.array([x, y])
         self._points.append(world)
         while len(self._points) > self.frames:
             self._points.popleft()
+        self._all = np.concatenate(list(self._points))
 
     def safe(self, decision: Move, x: float, y: float, yaw: float) -> bool:
         """Whether the step's end (and its middle) keeps the robot clear of remembered points."""
-        points = np.concatenate(list(self._points)) if self._points else np.zeros((0, 2))
+        points = self._all
         if not len(points) or not (decision.forward or decision.left):
             return True
         c, s = math.cos(yaw), math.sin(yaw)
+        ends = []  # the step's middle and end
         for fraction in (0.5, 1.0):
             fx, fy = decision.forward * fraction, decision.left * fraction
-            end = np.array([x + c * fx - s * fy, y + s * fx + c * fy])
-            if np.min(np.hypot(*(points - end).T)) < self.clearance:
-                return False
-        return True
+            ends.append((x + c * fx - s * fy, y + s * fx + c * fy))
+        gaps = points[:, None, :] - np.array(ends)
+        return bool(np.hypot(gaps[:, :, 0], gaps[:, :, 1]).min() >= self.clearance)
 
 
 @dataclass
@@ -76,14 +82,16 @@ class PathMemory:
     """
 
     radius: float = 0.15
-    _walked: list[tuple[float, float]] = field(default_factory=list, repr=False)
+    # the positions so far are the first `_count` rows; the array doubles when full
+    _walked: FloatArray = field(default_factory=lambda: np.empty((64, 2)), repr=False)
+    _count: int = field(default=0, repr=False)
     _centres: FloatArray = field(default_factory=cell_ground_points, repr=False)
 
     def visited(self, x: float, y: float, yaw: float) -> FloatArray:
         """(5, 5) in [0, 1]: how near each cell of this view is to ground walked before;
         then this position joins the walked ground."""
         out = np.zeros(self._centres.shape[:2])
-        walked = np.array(self._walked).reshape(-1, 2)
+        walked = self._walked[:self._count]
         if len(walked):
             walked = walked[np.hypot(walked[:, 0] - x, walked[:, 1] - y) >= self.radius]
         if len(walked):
@@ -91,6 +99,9 @@ class PathMemory:
             cells = self._centres.reshape(-1, 2) @ np.array([[c, s], [-s, c]]) + (x, y)
             nearest = np.min(np.hypot(*(cells[:, None, :] - walked[None]).transpose(2, 0, 1)),
                              axis=1)
-            out = np.clip(1 - nearest / self.radius, 0, 1).reshape(out.shape)
-        self._walked.append((x, y))
+            out = np.minimum(np.maximum(1 - nearest / self.radius, 0.0), 1.0).reshape(out.shape)
+        if self._count == len(self._walked):
+            self._walked = np.concatenate([self._walked, np.empty_like(self._walked)])
+        self._walked[self._count] = x, y
+        self._count += 1
         return out
