@@ -34,6 +34,7 @@ from .compiled import (
     table_point_function,
 )
 from .consequents import Consequents
+from .mamdani_point import mamdani_point
 from .membership import FloatArray
 from .tables import Tables, build_tables
 
@@ -97,7 +98,9 @@ class Accelerator:
             self.tables = build_tables(rb, consequents, self.source)
         if backend == "numba" and not numba_available():
             raise BackendError("backend 'numba' needs numba: pip install 'fuzzyrules[fast]'")
-        self.point = self._point(python_core(self.source)) if self.source else None
+        self.point = self._point(python_core(self.source)) if self.source else \
+            mamdani_point(rb, consequents, self._names, repair, no_fire) \
+            if self._names is not None else None
         if backend == "numba":
             try:
                 self._load()

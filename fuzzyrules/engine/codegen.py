@@ -29,7 +29,7 @@ from .scalar_forms import (
 if TYPE_CHECKING:
     from ..rule_base import RuleBase
 
-__all__ = ["Source", "Unsupported", "generate"]
+__all__ = ["Output", "Source", "Unsupported", "degrees", "generate", "source"]
 
 _LARGEST = sys.float_info.max  # finite bounds of an `outside allow` input: NaN and inf fail
 
@@ -176,11 +176,22 @@ def require_simple(rb: RuleBase, consequents: Consequents) -> None:
         raise Unsupported("hedged, aggregated, held or nonlinear consequents")
 
 
+def degrees(rb: RuleBase) -> tuple[list[str], list[str]]:
+    """Statements computing every rule's antecedent degree from x0.., and the expression of
+    each rule's degree (a local or ``1.0``); raises `Unsupported` as `generate` does."""
+    builder, found = _degrees(rb)
+    return builder.lines, found
+
+
+def _degrees(rb: RuleBase) -> tuple[_Builder, list[str]]:
+    builder = _Builder(rb)
+    return builder, [builder.antecedent(rule.antecedent, _norms(rb, rule)) for rule in rb.rules]
+
+
 def generate(rb: RuleBase, consequents: Consequents) -> Source:
     """The source of ``rb``; raises `Unsupported` naming what only numpy evaluates."""
     require_simple(rb, consequents)
-    builder = _Builder(rb)
-    strengths = [builder.antecedent(rule.antecedent, _norms(rb, rule)) for rule in rb.rules]
+    builder, strengths = _degrees(rb)
     matrix = consequents.matrix.tolist()
     lines = builder.lines
     sums = [_sum(builder, [f"{literal(c)} * {s}" for c, s in zip(row, strengths, strict=True)
@@ -191,7 +202,12 @@ def generate(rb: RuleBase, consequents: Consequents) -> Source:
         num = [sums[o.const], *(f"{sums[col]} * x{i}" for col, i in o.coefs)]
         lines += [f"n{k} = " + " + ".join(num), f"d{k} = {sums[o.den]}"]
         outputs.append(Output(o.name, o.average, o.default, o.clip))
-    return Source(tuple(lines), len(rb.inputs), tuple(outputs),
+    return source(rb, lines, outputs)
+
+
+def source(rb: RuleBase, body: list[str], outputs: list[Output]) -> Source:
+    """A `Source` of ``body`` with ``rb``'s input bounds (finite ones for `outside allow`)."""
+    return Source(tuple(body), len(rb.inputs), tuple(outputs),
                   tuple(-_LARGEST if v.outside == "allow" else v.universe.low
                         for v in rb.inputs),
                   tuple(_LARGEST if v.outside == "allow" else v.universe.high

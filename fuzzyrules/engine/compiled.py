@@ -69,9 +69,11 @@ def numba_available() -> bool:
     return importlib.util.find_spec("numba") is not None
 
 
-def python_core(source: Source) -> Callable[..., tuple[float, ...]]:
-    """``core`` as plain Python, compiled by ``exec`` (milliseconds, nothing written)."""
-    namespace: dict[str, Any] = {}
+def python_core(source: Source, names: Mapping[str, Any] | None = None
+                ) -> Callable[..., tuple[float, ...]]:
+    """``core`` as plain Python, compiled by ``exec`` (milliseconds, nothing written);
+    ``names`` are globals the body calls (a Mamdani output's finish)."""
+    namespace: dict[str, Any] = dict(names or {})
     code = compile(source.module(_PYTHON_HEADER, kernel=False), "<fuzzyrules rules>", "exec")
     exec(code, namespace)
     core: Callable[..., tuple[float, ...]] = namespace["core"]

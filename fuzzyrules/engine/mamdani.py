@@ -11,6 +11,8 @@ keep those arrays near `CELLS` floats, so memory stays bounded whatever the reso
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -59,6 +61,31 @@ class MamdaniOutput:
         self.aggregation: NormFn = DISJUNCTIONS[output.aggregate].apply
         self.grouped = output.aggregate == "max"
         self.defuzzify: Defuzzify = DEFUZZIFIERS[(output.defuzzifier, output.points)]
+
+    def point(self, degrees: Sequence[float]) -> float:
+        """`evaluate` at one point, from its rules' degrees as floats, with no blocks: the
+        same operations on the same grid, so the same number."""
+        if not self.conclusions:
+            return math.nan
+        strengths = []
+        for c in self.conclusions:
+            w = degrees[c.rule] * c.weight
+            for hedge in reversed(c.hedges):
+                w = HEDGES[hedge].apply(w)
+            strengths.append(w)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            if self.grouped:
+                merged = [0.0] * len(self.table)
+                for c, w in zip(self.conclusions, strengths, strict=True):
+                    if w > merged[c.term]:
+                        merged[c.term] = w
+                implied = self.implication(np.array(merged)[:, None], self.table)
+                mu = np.max(implied, axis=0, initial=0.0)
+            else:
+                mu = np.zeros(self.x.size)
+                for c, w in zip(self.conclusions, strengths, strict=True):
+                    mu = self.aggregation(mu, self.implication(w, self.table[c.term]))
+            return float(self.defuzzify(self.x, mu[None, :])[0])
 
     def strengths(self, degrees: FloatArray) -> FloatArray:
         """(conclusions, points): each conclusion's weighted, hedged strength."""
