@@ -2,8 +2,9 @@
 
 ``numpy`` is always there; ``numba`` compiles the generated kernel; ``auto`` starts on numpy
 (plus the generated Python point path) and switches to numba, when it is installed, once the
-engine has evaluated `AUTO_POINTS` points in batches: a short-lived engine never pays the JIT,
-a busy one pays it once per machine (the cache is on disk). A rule base the generated code
+engine has evaluated `AUTO_POINTS` points in batches or `AUTO_POINTS` scalar calls: a
+short-lived engine never pays the JIT, a busy one pays it once per machine (the cache is on
+disk), and then its scalar calls run numba's ``core`` too. A rule base the generated code
 cannot express stays on numpy under ``auto`` and is refused under ``numba``; so is numba that
 is installed but fails to import (``auto`` warns once and stays on numpy).
 
@@ -29,7 +30,6 @@ from .compiled import (
     numba_available,
     numba_module,
     point_function,
-    python_core,
     table_module,
     table_point_function,
 )
@@ -98,7 +98,8 @@ class Accelerator:
             self.tables = build_tables(rb, consequents, self.source)
         if backend == "numba" and not numba_available():
             raise BackendError("backend 'numba' needs numba: pip install 'fuzzyrules[fast]'")
-        self.point = self._point(python_core(self.source)) if self.source else \
+        count = (AUTO_POINTS, self._switch_points) if self._auto and numba_available() else None
+        self.point = self._point(None, count) if self.source else \
             mamdani_point(rb, consequents, self._names, repair, no_fire) \
             if self._names is not None else None
         if backend == "numba":
@@ -112,10 +113,12 @@ class Accelerator:
     def name(self) -> str:
         return "numba" if self.kernel is not None else "numpy"
 
-    def _point(self, core: Callable[..., Any]) -> PointFn | None:
+    def _point(self, core: Callable[..., Any] | None,
+               after: tuple[int, Callable[[], None]] | None = None) -> PointFn | None:
         if self.source is None or self._names is None:
             return None
-        return point_function(self.source, self._names, core, self._repair, self._no_fire)
+        return point_function(self.source, self._names, core, self._repair, self._no_fire,
+                              after=after)
 
     def _load(self) -> None:
         assert self.source is not None
@@ -137,6 +140,12 @@ class Accelerator:
                     if self._auto:
                         self._switch()
         return self.kernel
+
+    def _switch_points(self) -> None:
+        """``auto`` after `AUTO_POINTS` scalar calls, as after as many points in batches."""
+        with self._lock:
+            if self.kernel is None and self._auto:
+                self._switch()
 
     def _switch(self) -> None:
         """Compile with numba for ``auto``; if numba is there but fails to import, say so

@@ -22,6 +22,8 @@ from .scalar_forms import (
     CONJUNCTION_FORMS,
     DISJUNCTION_FORMS,
     HEDGE_FORMS,
+    difference,
+    gaussian_form,
     literal,
     membership_form,
 )
@@ -62,15 +64,13 @@ class Source:
     high: tuple[float, ...]
     strict: tuple[bool, ...]
 
-    def module(self, header: str, *, kernel: bool = True) -> str:
-        """A module defining ``core`` (and ``kernel``), decorated by ``header``'s ``*_jit``."""
+    def module(self, header: str) -> str:
+        """A module defining ``core`` and ``kernel``, decorated by ``header``'s ``*_jit``."""
         xs = ", ".join(f"x{i}" for i in range(self.inputs))
         nd = "".join(f"n{k}, d{k}, " for k in range(len(self.outputs)))
         lines = [header, "", "", "@core_jit", f"def core({xs}):"]
         lines += [f"    {s}" for s in self.body]
         lines += [f"    return ({nd})", ""]
-        if not kernel:
-            return "\n".join(lines)
         arrays = ", ".join([*(f"a{i}" for i in range(self.inputs)),
                             *(f"o{k}" for k in range(len(self.outputs)))])
         lines += ["", "@kernel_jit", f"def kernel({arrays}, start, stop):", "    bad = 0",
@@ -124,7 +124,12 @@ class _Builder:
     def membership(self, p: m.Proposition) -> str:
         term = self.rb.input(p.variable).term(p.term)
         assert term is not None  # semantics resolved every reference
-        form = membership_form(term.family, f"x{self.index[p.variable]}", term.params)
+        x = f"x{self.index[p.variable]}"
+        if term.family == "gaussian":  # terms of one mean share x - mean
+            mean, sigma = term.params
+            d = difference(x, mean)
+            return self.fresh("m", gaussian_form(d if d == x else self.fresh("u", d), sigma))
+        form = membership_form(term.family, x, term.params)
         if form is None:
             raise Unsupported(f"the {term.family} family")
         return self.fresh("m", form)
@@ -194,8 +199,9 @@ def generate(rb: RuleBase, consequents: Consequents) -> Source:
     builder, strengths = _degrees(rb)
     matrix = consequents.matrix.tolist()
     lines = builder.lines
-    sums = [_sum(builder, [f"{literal(c)} * {s}" for c, s in zip(row, strengths, strict=True)
-                           if c != 0.0]) for row in matrix]
+    sums = [_sum(builder, [s if c == 1.0 else f"{literal(c)} * {s}"  # 1.0 * s is s
+                           for c, s in zip(row, strengths, strict=True) if c != 0.0])
+            for row in matrix]
     outputs = []
     for k, o in enumerate(consequents.outputs):
         # the numpy path's order: weighted constants, then each coefficient times its input

@@ -1,8 +1,8 @@
 """Turn generated source into callables: plain Python always, numba when it is installed.
 
-The Python module serves scalar calls of the numpy backend; the numba module adds the batch
-kernel. Numba's ``cache=True`` needs a real file, so the numba module is written to the cache
-directory (``$FUZZYRULES_CACHE``, else ``$XDG_CACHE_HOME/fuzzyrules``, else
+The point function serves scalar calls: the generated body inline in plain Python on the numpy
+backend, a call of numba's ``core`` on the numba one; the numba module adds the batch kernel.
+Numba's ``cache=True`` needs a real file, so the numba module is written to the cache directory (``$FUZZYRULES_CACHE``, else ``$XDG_CACHE_HOME/fuzzyrules``, else
 ``~/.cache/fuzzyrules``) under the hash of its source: each rule base is JIT-compiled once per
 machine, and later processes load the machine code from numba's cache beside the file.
 """
@@ -11,8 +11,10 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import math
 import importlib.metadata
 import importlib.util
+import itertools
 import os
 import sys
 import tempfile
@@ -31,18 +33,10 @@ from .scalar_forms import literal
 from .tables import Tables
 
 __all__ = ["PointFn", "numba_available", "numba_key", "numba_module", "numba_version",
-           "point_function", "python_core", "table_module", "table_point_function"]
+           "point_function", "table_module", "table_point_function"]
 
 PointFn = Callable[[Mapping[str, Any]], "dict[str, float] | None"]
 _SCALARS = (float, int, np.floating, np.integer)
-
-_PYTHON_HEADER = """from math import exp, sqrt, pow
-INF = float("inf")
-NAN = float("nan")
-
-
-def core_jit(f):
-    return f"""
 
 # error_model="numpy": a division by zero gives inf or NaN as in numpy, never an exception
 _NUMBA_HEADER = """from math import exp, sqrt, pow
@@ -67,17 +61,6 @@ _lock = threading.Lock()
 
 def numba_available() -> bool:
     return importlib.util.find_spec("numba") is not None
-
-
-def python_core(source: Source, names: Mapping[str, Any] | None = None
-                ) -> Callable[..., tuple[float, ...]]:
-    """``core`` as plain Python, compiled by ``exec`` (milliseconds, nothing written);
-    ``names`` are globals the body calls (a Mamdani output's finish)."""
-    namespace: dict[str, Any] = dict(names or {})
-    code = compile(source.module(_PYTHON_HEADER, kernel=False), "<fuzzyrules rules>", "exec")
-    exec(code, namespace)
-    core: Callable[..., tuple[float, ...]] = namespace["core"]
-    return core
 
 
 def numba_version() -> str:
@@ -159,12 +142,17 @@ def _as_float(v: object) -> float | None:
     return None
 
 
-def point_function(source: Source, names: tuple[str, ...], core: Callable[..., Any],
+def point_function(source: Source, names: tuple[str, ...], core: Callable[..., Any] | None,
                    repair: Callable[[int, float], float],
-                   no_fire: Callable[[int, tuple[float, ...]], None]) -> PointFn:
+                   no_fire: Callable[[int, tuple[float, ...]], None],
+                   calls: Mapping[str, Any] | None = None,
+                   after: tuple[int, Callable[[], None]] | None = None) -> PointFn:
     """``point(inputs) -> outputs | None``: one point from keyword values, or None when the
     values are not all plain numbers or the arithmetic raised, so the caller takes the array
-    path (which raises the proper error, or gives numpy's inf and NaN)."""
+    path (which raises the proper error, or gives numpy's inf and NaN). With ``core`` None the
+    source's body is written inline (plain Python: no call, no tuple of results); ``calls``
+    are globals the body calls (a Mamdani output's finish); ``after`` = (n, fn) calls fn once,
+    at the n-th point decided (`auto`'s switch to numba)."""
     xs = [f"x{i}" for i in range(len(names))]
     tup = "".join(f"{x}, " for x in xs)
     lines = ["def point(kw):", f"    if len(kw) != {len(names)}:", "        return None"]
@@ -179,14 +167,20 @@ def point_function(source: Source, names: tuple[str, ...], core: Callable[..., A
         low, high = literal(source.low[i]), literal(source.high[i])
         lines += [f"    if not ({low} <= {x} <= {high}):", f"        {x} = repair({i}, {x})"]
     nd = "".join(f"n{k}, d{k}, " for k in range(len(source.outputs)))
-    lines += ["    try:", f"        ({nd}) = core({tup})",
+    evaluate = [f"({nd}) = core({tup})"] if core is not None else list(source.body)
+    lines += ["    try:", *(f"        {s}" for s in evaluate),
               "    except (ArithmeticError, ValueError):", "        return None"]
     for k, out in enumerate(source.outputs):
         lines += [f"    {s}" for s in finish_lines(k, out, f"v{k}", f"no_fire({k}, ({tup}))")]
+    if after is not None:
+        lines += [f"    if next(decided) == {after[0]}:", "        after()"]
     items = ", ".join(f"{o.name!r}: v{k}" for k, o in enumerate(source.outputs))
     lines.append(f"    return {{{items}}}")
-    namespace: dict[str, Any] = {"core": core, "repair": repair, "no_fire": no_fire,
-                                 "as_float": _as_float, "NAN": float("nan"), "INF": float("inf")}
+    namespace: dict[str, Any] = {**(calls or {}), "core": core, "repair": repair,
+                                 "no_fire": no_fire, "as_float": _as_float, "exp": math.exp,
+                                 "sqrt": math.sqrt, "pow": math.pow, "NAN": math.nan,
+                                 "INF": math.inf, "decided": itertools.count(1),
+                                 "after": after[1] if after else None}
     exec(compile("\n".join(lines), "<fuzzyrules point>", "exec"), namespace)
     point: PointFn = namespace["point"]
     return point

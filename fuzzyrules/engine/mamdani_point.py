@@ -15,7 +15,7 @@ from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
 from .codegen import Output, Unsupported, degrees, source
-from .compiled import PointFn, point_function, python_core
+from .compiled import PointFn, point_function
 from .consequents import Consequents
 from .mamdani import MamdaniOutput
 
@@ -43,7 +43,7 @@ def mamdani_point(rb: RuleBase, consequents: Consequents, names: tuple[str, ...]
     code = source(rb, body, outputs)
     finish = {f"output{k}": _finish(o.mamdani) for k, o in enumerate(plans)
               if o.mamdani is not None}
-    return point_function(code, names, python_core(code, finish), repair, no_fire)
+    return point_function(code, names, None, repair, no_fire, finish)
 
 
 def _finish(output: MamdaniOutput) -> Callable[[Sequence[float]], tuple[float, float]]:

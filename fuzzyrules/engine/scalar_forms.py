@@ -12,7 +12,8 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 
-__all__ = ["CONJUNCTION_FORMS", "DISJUNCTION_FORMS", "HEDGE_FORMS", "literal", "membership_form"]
+__all__ = ["CONJUNCTION_FORMS", "DISJUNCTION_FORMS", "HEDGE_FORMS", "difference", "gaussian_form",
+           "literal", "membership_form"]
 
 
 def literal(v: float) -> str:
@@ -24,10 +25,20 @@ def literal(v: float) -> str:
     return repr(float(v))
 
 
+def gaussian_form(difference: str, sigma: float) -> str:
+    """A gaussian at the name ``difference`` (x - mean): numpy's -(d * d) / (2 sigma^2) as
+    (d * d) / -(2 sigma^2), the same number (a sign moves exactly) with one negation less."""
+    return f"exp(({difference} * {difference}) / {literal(-(2.0 * sigma * sigma))})"
+
+
+def difference(x: str, mean: float) -> str:
+    """x - mean as source; x itself when mean is 0 (x - 0.0 is x, -0.0 included)."""
+    return x if mean == 0.0 else f"{x} - {literal(mean)}"
+
+
 def _gaussian(x: str, p: Sequence[float]) -> str:
     mean, sigma = p
-    return f"exp(-(({x} - {literal(mean)}) * ({x} - {literal(mean)})) / " \
-           f"{literal(2.0 * sigma * sigma)})"
+    return gaussian_form(f"({difference(x, mean)})", sigma)
 
 
 def _plateau(x: str, a: float, b: float, c: float, d: float) -> str:

@@ -7,6 +7,7 @@ difference of weighted terms, and its own relative error is that of the terms, n
 from __future__ import annotations
 
 import importlib.util
+import math
 import sys
 from pathlib import Path
 
@@ -285,3 +286,22 @@ def test_a_change_of_the_generated_module_compiles_a_new_one(
     assert len(first) == 1 and first < second and len(second) == 2
     [new] = second - first
     assert new.read_text().count("# changed") == 1
+
+
+@needs_numba
+def test_auto_switches_to_numba_after_enough_scalar_calls(monkeypatch: pytest.MonkeyPatch
+                                                          ) -> None:
+    monkeypatch.setattr(backend_module, "AUTO_POINTS", 20)
+    rb = fuzzyrules.load(ROOT / "robot" / "rulebases" / "reward.rules")
+    engine = rb.compile()
+    numpy_engine = rb.compile(backend="numpy")
+    rng = np.random.default_rng(5)
+    for call in range(40):
+        point = {name: float(v) for name, v in zip(engine.inputs, rng.uniform(0, 1, 4),
+                                                   strict=True)}
+        assert engine.backend == ("numpy" if call < 20 else "numba")
+        _close({k: np.asarray(v) for k, v in engine.evaluate(**point).items()},
+               {k: np.asarray(v) for k, v in numpy_engine.evaluate(**point).items()})
+    assert numpy_engine.backend == "numpy"
+    with pytest.raises(InputError, match="FR503 input 'obstacle' is NaN"):
+        engine.evaluate(obstacle=math.nan, danger=0.0, free=0.0, target=0.0)
