@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import io
+import math
 import os
 import platform
 import statistics
@@ -29,6 +30,7 @@ from shapes import matrix, reward_reference, sparse
 from timing import median_seconds
 
 import fuzzyrules
+from fuzzyrules.engine.backend import AUTO_POINTS, BackendError
 from fuzzyrules.formats import fll
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -119,7 +121,13 @@ def machine() -> str:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--quick", action="store_true", help="fewer repetitions")
+    parser.add_argument("--cpu", action="store_true",
+                        help="time CPU (time.process_time), less inflated by a loaded machine "
+                             "than wall time; the two-thread columns are then left out")
+    parser.add_argument("--matrix-only", action="store_true",
+                        help="the reward's table and the shape matrix only")
     args = parser.parse_args()
+    clock = time.process_time if args.cpu else time.perf_counter
     scale = 0.2 if args.quick else 1.0
     rep = max(3, int(7 * scale))
 
@@ -153,11 +161,19 @@ def main() -> int:
             np.testing.assert_allclose(got, reference[: got.shape[0]], rtol=1e-9, atol=1e-9,
                                        err_msg=name)
 
+    # scalar calls on a fresh engine, under the `AUTO_POINTS` calls after which auto switches
+    calls = min(int(20000 * scale), AUTO_POINTS // (rep + 2))
     rows = [("fuzzyrules",
-             median_seconds(lambda: engine.evaluate(**point), repeat=rep,
-                            number=int(20000 * scale)),
-             median_seconds(lambda: ours(x25), repeat=rep, number=int(5000 * scale)),
-             median_seconds(lambda: ours(x100k), repeat=rep, number=5))]
+             median_seconds(lambda: engine.evaluate(**point), repeat=rep, number=calls,
+                            clock=clock),
+             median_seconds(lambda: ours(x25), repeat=rep, number=int(5000 * scale),
+                            clock=clock),
+             median_seconds(lambda: ours(x100k), repeat=rep, number=5, clock=clock))]
+    busy = rb.compile()
+    for _ in range(AUTO_POINTS):
+        busy.evaluate(**point)
+    switched = median_seconds(lambda: busy.evaluate(**point), repeat=rep, number=calls,
+                              clock=clock)
     for name, fn in tools.items():
         if fn is None:
             rows.append((name, float("nan"), float("nan"), float("nan")))
@@ -165,15 +181,19 @@ def main() -> int:
         slow = name.startswith(("simpful", "pyfuzzylite"))
         big = x100k[:, :2000] if name.startswith("simpful") else x100k
         one = median_seconds(lambda f=fn: f(x1), repeat=rep,
-                             number=int((200 if slow else 5000) * scale) or 1)
+                             number=int((200 if slow else 5000) * scale) or 1, clock=clock)
         many = median_seconds(lambda f=fn: f(x25), repeat=rep,
-                              number=int((40 if slow else 2000) * scale) or 1)
-        bulk = median_seconds(lambda f=fn, b=big: f(b), repeat=max(3, rep // 2), number=1)
+                              number=int((40 if slow else 2000) * scale) or 1, clock=clock)
+        bulk = median_seconds(lambda f=fn, b=big: f(b), repeat=max(3, rep // 2), number=1,
+                              clock=clock)
         rows.append((name, one, many, bulk * x100k.shape[1] / big.shape[1]))
 
     hand = next(r for r in rows if r[0] == "hand-written numpy")
     print(f"Machine: {machine()}\n")
-    print(f"Command: `python bench/engine.py{' --quick' if args.quick else ''}`\n")
+    flags = "".join(f" --{f}" for f, on in (("quick", args.quick), ("cpu", args.cpu),
+                                             ("matrix-only", args.matrix_only)) if on)
+    print(f"Command: `python bench/engine.py{flags}`" + (" (CPU time)" if args.cpu else "")
+          + "\n")
     print("| tool | 1 point: µs/call | 25 points: evaluations/s | 100,000 points: evaluations/s |")
     print("|---|---:|---:|---:|")
     for name, one, many, bulk in rows:
@@ -183,9 +203,13 @@ def main() -> int:
     print(f"load + compile of reward.rules: {load_compile * 1e3:.1f} ms (median; "
           f"{load_cpu * 1e3:.1f} ms of CPU time, which the machine's load inflates less; the "
           f"first call, which also loads or builds the parser, took {first_load * 1e3:.0f} ms).")
-    shape_matrix(scale, rep)
-    fresh_processes(rep)
-    scaling()
+    print(f"Scalar calls on the default backend: {rows[0][1] * 1e6:.1f} µs on the Python point "
+          f"path of a fresh engine, {switched * 1e6:.1f} µs once it has made {AUTO_POINTS:,} "
+          f"and switched ({busy.backend}).")
+    shape_matrix(scale, rep, clock)
+    if not args.matrix_only:
+        fresh_processes(rep)
+        scaling()
     return 0
 
 
@@ -264,12 +288,17 @@ def scaling() -> None:
 
 
 def _shape_row(name: str, rb: fuzzyrules.RuleBase, rng: np.random.Generator, scale: float,
-               rep: int) -> float:
+               rep: int, clock: Callable[[], float]) -> float:
     """Print one shape's row; return the numba backend's µs per scalar call. Past
-    `backend.NUMBA_RULES` the numba backend runs the table-driven kernel."""
-    engines = {"numpy": rb.compile(backend="numpy"),
-               "numba": rb.compile(backend="numba", threads=1)}
-    two = rb.compile(backend="numba", threads=2)
+    `backend.NUMBA_RULES` the numba backend runs the table-driven kernel; where numba refuses
+    the rule base (Mamdani outputs) its columns say "-" and the ratios are numpy's."""
+    try:
+        engines = {"numpy": rb.compile(backend="numpy"),
+                   "numba": rb.compile(backend="numba", threads=1)}
+        two = rb.compile(backend="numba", threads=2)
+    except BackendError:
+        engines = {"numpy": rb.compile(backend="numpy")}
+        two = engines["numpy"]
     names = [v.name for v in rb.inputs]
     lows = np.array([v.universe.low for v in rb.inputs])[:, None]
     highs = np.array([v.universe.high for v in rb.inputs])[:, None]
@@ -277,40 +306,50 @@ def _shape_row(name: str, rb: fuzzyrules.RuleBase, rng: np.random.Generator, sca
     kw = dict(zip(names, x, strict=True))
     point = {n: float(v[0]) for n, v in kw.items()}
     out = rb.outputs[0].name
-    np.testing.assert_allclose(engines["numba"].evaluate(**kw)[out],
-                               engines["numpy"].evaluate(**kw)[out], rtol=1e-9, atol=1e-9)
-    calls = int(2000 * scale) or 1
-    row = [median_seconds(lambda e=e: e.evaluate(**point), repeat=rep, number=calls)
-           for e in engines.values()]
+    if "numba" in engines:
+        np.testing.assert_allclose(engines["numba"].evaluate(**kw)[out],
+                                   engines["numpy"].evaluate(**kw)[out], rtol=1e-9, atol=1e-9)
     fl = fuzzylite_engine(rb)
-    fl_one = median_seconds(lambda: fl(x[:, :1]), repeat=3, number=max(1, calls // 50))
-    bulk = [median_seconds(lambda e=e: e.evaluate(**kw), repeat=max(3, rep // 2), number=1)
-            for e in (*engines.values(), two)]
-    fl_bulk = median_seconds(lambda: fl(x[:, :2000]), repeat=3, number=1) * 50
-    print(f"| {name} | {row[0] * 1e6:,.1f} | {row[1] * 1e6:,.1f} | {fl_one * 1e6:,.0f} | "
-          f"{1e5 / bulk[0]:,.0f} | {1e5 / bulk[1]:,.0f} | {1e5 / bulk[2]:,.0f} | "
-          f"{1e5 / fl_bulk:,.0f} | {fl_one / row[1]:,.0f}x | {fl_bulk / bulk[1]:,.1f}x | "
-          f"{fl_bulk / bulk[2]:,.1f}x |")
-    return row[1]
+    calls = int(2000 * scale) or 1
+    row = [median_seconds(lambda e=e: e.evaluate(**point), repeat=rep, number=calls,
+                          clock=clock) for e in engines.values()]
+    fl_one = median_seconds(lambda: fl(x[:, :1]), repeat=3, number=max(1, calls // 50),
+                            clock=clock)
+    bulk = [median_seconds(lambda e=e: e.evaluate(**kw), repeat=max(3, rep // 2), number=1,
+                           clock=clock) for e in engines.values()]
+    threads = clock is time.perf_counter and len(engines) > 1  # CPU time adds up threads
+    two_bulk = median_seconds(lambda: two.evaluate(**kw), repeat=max(3, rep // 2),
+                              number=1) if threads else math.nan
+    fl_bulk = median_seconds(lambda: fl(x[:, :2000]), repeat=3, number=1, clock=clock) * 50
+    one, many = row[-1], bulk[-1]
+    cells = [f"{row[0] * 1e6:,.1f}", f"{one * 1e6:,.1f}" if len(row) > 1 else "-",
+             f"{fl_one * 1e6:,.0f}", f"{1e5 / bulk[0]:,.0f}",
+             f"{1e5 / many:,.0f}" if len(bulk) > 1 else "-",
+             f"{1e5 / two_bulk:,.0f}" if threads else "-", f"{1e5 / fl_bulk:,.0f}",
+             f"{fl_one / one:,.0f}x", f"{fl_bulk / many:,.1f}x",
+             f"{fl_bulk / two_bulk:,.1f}x" if threads else "-"]
+    print(f"| {name} | {' | '.join(cells)} |")
+    return one
 
 
-def shape_matrix(scale: float, rep: int) -> None:
+def shape_matrix(scale: float, rep: int, clock: Callable[[], float]) -> None:
     """One row per shape: µs per scalar call and points/s at 1e5 for each backend and tool."""
     rng = np.random.default_rng(1)
     print("\n| shape | numpy 1 pt µs | numba 1 pt µs | fuzzylite 1 pt µs | numpy 1e5 pts/s "
           "| numba 1e5 pts/s | numba 2 threads | fuzzylite 1e5 pts/s | vs fuzzylite 1 pt "
           "| vs fuzzylite 1e5 | 2 threads vs fuzzylite 1e5 |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
-    one_point = {name: _shape_row(name, fuzzyrules.loads(text), rng, scale, rep)
+    one_point = {name: _shape_row(name, fuzzyrules.loads(text), rng, scale, rep, clock)
                  for name, text in matrix().items()}
     reference = reward_reference()
     x = np.random.default_rng(0).dirichlet(np.ones(4), size=100_000).T
     ours = fuzzyrules.load(REWARD).compile(backend="numba", threads=1)
     kw = dict(zip(NAMES, x, strict=True))
     np.testing.assert_allclose(reference(x), ours.evaluate(**kw)["reward"], rtol=1e-9, atol=1e-9)
-    ref_one = median_seconds(lambda: reference(x[:, :1]), repeat=rep, number=int(2000 * scale))
-    ref_bulk = median_seconds(lambda: reference(x), repeat=rep, number=1)
-    our_bulk = median_seconds(lambda: ours.evaluate(**kw), repeat=rep, number=1)
+    ref_one = median_seconds(lambda: reference(x[:, :1]), repeat=rep, number=int(2000 * scale),
+                             clock=clock)
+    ref_bulk = median_seconds(lambda: reference(x), repeat=rep, number=1, clock=clock)
+    our_bulk = median_seconds(lambda: ours.evaluate(**kw), repeat=rep, number=1, clock=clock)
     print(f"\nReward, hand-written fused numba loop: {ref_one * 1e6:.2f} µs per call at 1 point, "
           f"{1e5 / ref_bulk:,.0f} points/s at 1e5; the numba backend at 1e5 is "
           f"{ref_bulk / our_bulk:.0%} of it.")

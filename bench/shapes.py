@@ -88,8 +88,14 @@ if a is very low and c is somewhat high then y = 3 * c
 """
 
 
+MAMDANI = ROOT / "tests" / "fuzzyrules" / "conformance" / "pyfuzzylite" / "mamdani" / "matlab" \
+    / "tipper.fll"
+
+
 def matrix() -> dict[str, str]:
     """Shape name -> rule text."""
+    import fuzzyrules
+
     return {
         "reward (4 in, 34 rules, gaussian, product)":
             (ROOT / "robot" / "rulebases" / "reward.rules").read_text(),
@@ -99,6 +105,8 @@ def matrix() -> dict[str, str]:
         "grid product (5 in x 3 terms, 243 rules, triangle)": grid(5, 3, "triangle", "product",
                                                                    False),
         "sparse (8 in x 7 terms, 1,000 rules, mixed, min)": sparse(8, 7, 1000),
+        "Mamdani tipper (2 in, 3 rules, centroid, 1,000 divisions)":
+            str(fuzzyrules.load(MAMDANI)),
     }
 
 

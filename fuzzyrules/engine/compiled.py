@@ -16,10 +16,12 @@ import importlib.metadata
 import importlib.util
 import itertools
 import os
+import re
 import sys
 import tempfile
 import threading
-from collections.abc import Callable, Mapping
+from collections import Counter
+from collections.abc import Callable, Mapping, Sequence
 from importlib import resources
 from pathlib import Path
 from types import ModuleType
@@ -142,6 +144,36 @@ def _as_float(v: object) -> float | None:
     return None
 
 
+_LOCAL = re.compile(r"\b[mthsu]\d+\b")  # the generated locals (`codegen`), not n0, d0, x0
+_DEPTH = 16  # most locals nested into one expression: Python's parser allows 200 parentheses
+
+
+def inlined(body: Sequence[str]) -> list[str]:
+    """``body`` with each local used exactly once written into its use, in parentheses: the
+    same operations in the same order, so the same number, without a store and a load."""
+    uses = Counter(name for line in body for name in _LOCAL.findall(line.split(" = ", 1)[1]))
+    pending: dict[str, tuple[str, int]] = {}  # local -> (its expression, its nesting)
+    lines = []
+    for line in body:
+        target, expr = line.split(" = ", 1)
+        depth = 0
+
+        def use(found: re.Match[str]) -> str:
+            nonlocal depth
+            if found[0] not in pending:
+                return found[0]
+            text, nested = pending.pop(found[0])
+            depth = max(depth, nested + 1)
+            return f"({text})"
+
+        expr = _LOCAL.sub(use, expr)
+        if uses[target] == 1 and _LOCAL.fullmatch(target) and depth < _DEPTH:
+            pending[target] = (expr, depth)
+        else:
+            lines.append(f"{target} = {expr}")
+    return lines
+
+
 def point_function(source: Source, names: tuple[str, ...], core: Callable[..., Any] | None,
                    repair: Callable[[int, float], float],
                    no_fire: Callable[[int, tuple[float, ...]], None],
@@ -167,7 +199,7 @@ def point_function(source: Source, names: tuple[str, ...], core: Callable[..., A
         low, high = literal(source.low[i]), literal(source.high[i])
         lines += [f"    if not ({low} <= {x} <= {high}):", f"        {x} = repair({i}, {x})"]
     nd = "".join(f"n{k}, d{k}, " for k in range(len(source.outputs)))
-    evaluate = [f"({nd}) = core({tup})"] if core is not None else list(source.body)
+    evaluate = [f"({nd}) = core({tup})"] if core is not None else inlined(source.body)
     lines += ["    try:", *(f"        {s}" for s in evaluate),
               "    except (ArithmeticError, ValueError):", "        return None"]
     for k, out in enumerate(source.outputs):
