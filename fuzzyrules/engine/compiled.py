@@ -2,19 +2,20 @@
 
 The point function serves scalar calls: the generated body inline in plain Python on the numpy
 backend, a call of numba's ``core`` on the numba one; the numba module adds the batch kernel.
-Numba's ``cache=True`` needs a real file, so the numba module is written to the cache directory (``$FUZZYRULES_CACHE``, else ``$XDG_CACHE_HOME/fuzzyrules``, else
-``~/.cache/fuzzyrules``) under the hash of its source: each rule base is JIT-compiled once per
-machine, and later processes load the machine code from numba's cache beside the file.
+Numba's ``cache=True`` needs a real file, so the numba module is written to the cache directory
+(``$FUZZYRULES_CACHE``, else ``$XDG_CACHE_HOME/fuzzyrules``, else ``~/.cache/fuzzyrules``)
+under the hash of its source: each rule base is JIT-compiled once per machine, and later
+processes load the machine code from numba's cache beside the file.
 """
 
 from __future__ import annotations
 
 import functools
 import hashlib
-import math
 import importlib.metadata
 import importlib.util
 import itertools
+import math
 import os
 import re
 import sys

@@ -305,3 +305,15 @@ def test_auto_switches_to_numba_after_enough_scalar_calls(monkeypatch: pytest.Mo
     assert numpy_engine.backend == "numpy"
     with pytest.raises(InputError, match="FR503 input 'obstacle' is NaN"):
         engine.evaluate(obstacle=math.nan, danger=0.0, free=0.0, target=0.0)
+
+
+def test_point_path_nests_long_folds_only_so_deep() -> None:
+    # 40 propositions fold into 39 single-use locals: written inline up to a depth, then kept
+    chain = " and ".join(f"x is {'very ' * (k % 3)}a" for k in range(40))
+    rb = fuzzyrules.loads("input x on [0, 1]:\n    a = triangle(0, 1, 2)\n"
+                          f"output y : weighted_average, default 0\nand = product\n"
+                          f"if {chain} then y = 1 + 2 * x\nif x is not a then y = 3\n")
+    engine = rb.compile(backend="numpy")
+    for x in (0.0, 0.3, 0.97, 1.0):
+        _close({k: np.asarray([v]) for k, v in engine.evaluate(x=x).items()},
+               engine.evaluate(x=np.array([x])))  # an array: the general path
