@@ -35,17 +35,22 @@ def grid(low: float, high: float, resolution: int, points: bool) -> FloatArray:
     return low + (np.arange(resolution) + 0.5) * ((high - low) / resolution)
 
 
+def _divided(num: FloatArray, den: FloatArray, ok: Mask) -> FloatArray:
+    """num / den where ``ok``, NaN elsewhere: no division there, so no warning to silence
+    (``np.errstate`` costs more than the arithmetic on one point's set)."""
+    return np.divide(num, den, out=np.full(np.broadcast_shapes(num.shape, den.shape), np.nan),
+                     where=ok)
+
+
 def _centroid(x: FloatArray, mu: FloatArray) -> FloatArray:
     area = mu.sum(axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(area > 0.0, (mu @ x) / area, np.nan)
+    return _divided(mu @ x, area, area > 0.0)
 
 
 def _bisector_fuzzylite(x: FloatArray, mu: FloatArray) -> FloatArray:
     cumulative = np.cumsum(mu, axis=1)
     total = cumulative[:, -1:]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        distance = np.abs(cumulative / total - 0.5)
+    distance = np.abs(_divided(cumulative, total, total > 0.0) - 0.5)  # NaN rows: none closest
     closest = distance == distance.min(axis=1, keepdims=True)
     return _masked_mean(x, closest, total[:, 0] > 0.0)
 
@@ -65,8 +70,7 @@ def _maxima(mu: FloatArray) -> tuple[Mask, Mask]:
 
 def _masked_mean(x: FloatArray, mask: Mask, fired: Mask) -> FloatArray:
     count = mask.sum(axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(fired & (count > 0), (mask @ x) / count, np.nan)
+    return _divided(mask @ x, count, fired & (count > 0))
 
 
 def _mean_of_maximum(x: FloatArray, mu: FloatArray) -> FloatArray:

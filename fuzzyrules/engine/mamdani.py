@@ -11,6 +11,7 @@ keep those arrays near `CELLS` floats, so memory stays bounded whatever the reso
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -29,6 +30,7 @@ if TYPE_CHECKING:
 __all__ = ["CELLS", "Conclusion", "MamdaniOutput"]
 
 CELLS = 1 << 18  # floats per temporary array of a sub-block (2 MiB)
+QUIET = frozenset({"min", "product", "max", "probsum", "bounded_sum", "unbounded_sum"})
 
 
 @dataclass(frozen=True)
@@ -61,6 +63,8 @@ class MamdaniOutput:
         self.aggregation: NormFn = DISJUNCTIONS[output.aggregate].apply
         self.grouped = output.aggregate == "max"
         self.defuzzify: Defuzzify = DEFUZZIFIERS[(output.defuzzifier, output.points)]
+        # norms whose numpy forms never warn on degrees in [0, 1]: a point needs no errstate
+        self.quiet = output.implication in QUIET and output.aggregate in QUIET
 
     def point(self, degrees: Sequence[float]) -> float:
         """`evaluate` at one point, from its rules' degrees as floats, with no blocks: the
@@ -73,7 +77,8 @@ class MamdaniOutput:
             for hedge in reversed(c.hedges):
                 w = HEDGES[hedge].apply(w)
             strengths.append(w)
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        with contextlib.nullcontext() if self.quiet else \
+                np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             if self.grouped:
                 merged = [0.0] * len(self.table)
                 for c, w in zip(self.conclusions, strengths, strict=True):
