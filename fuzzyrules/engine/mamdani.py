@@ -15,7 +15,7 @@ import contextlib
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -71,12 +71,12 @@ class MamdaniOutput:
         same operations on the same grid, so the same number."""
         if not self.conclusions:
             return math.nan
-        strengths = []
+        strengths: list[float] = []
         for c in self.conclusions:
-            w = degrees[c.rule] * c.weight
+            w: Any = degrees[c.rule] * c.weight  # a hedge gives a numpy scalar
             for hedge in reversed(c.hedges):
                 w = HEDGES[hedge].apply(w)
-            strengths.append(w)
+            strengths.append(float(w))
         with contextlib.nullcontext() if self.quiet else \
                 np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             if self.grouped:
@@ -89,7 +89,8 @@ class MamdaniOutput:
             else:
                 mu = np.zeros(self.x.size)
                 for c, w in zip(self.conclusions, strengths, strict=True):
-                    mu = self.aggregation(mu, self.implication(w, self.table[c.term]))
+                    mu = self.aggregation(mu, self.implication(np.asarray(w),
+                                                               self.table[c.term]))
             return float(self.defuzzify(self.x, mu[None, :])[0])
 
     def strengths(self, degrees: FloatArray) -> FloatArray:
