@@ -14,6 +14,7 @@ definitions, so files from either agree with it:
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -23,9 +24,10 @@ from .membership import FloatArray
 
 Mask = npt.NDArray[np.bool_]
 
-__all__ = ["DEFUZZIFIERS", "grid"]
+__all__ = ["DEFUZZIFIERS", "grid", "point_defuzzifier"]
 
 Defuzzify = Callable[[FloatArray, FloatArray], FloatArray]
+PointDefuzzify = Callable[[FloatArray, FloatArray], float]
 
 
 def grid(low: float, high: float, resolution: int, points: bool) -> FloatArray:
@@ -108,3 +110,18 @@ DEFUZZIFIERS: dict[tuple[str, bool], Defuzzify] = {
     ("largest_of_maximum", False): _extreme(smallest=False, absolute=False),
     ("largest_of_maximum", True): _extreme(smallest=False, absolute=True),
 }
+
+
+def _centroid_point(x: FloatArray, mu: FloatArray) -> float:
+    """`_centroid` of one set (resolution,): the same sum and product, as floats."""
+    area = float(mu.sum())
+    return float((mu[None, :] @ x)[0]) / area if area > 0.0 else math.nan
+
+
+def point_defuzzifier(name: str, points: bool) -> PointDefuzzify:
+    """The defuzzifier of one set (resolution,) to a float: the centroid without a batch's
+    arrays and masks, the others as a batch of one."""
+    if name == "centroid":
+        return _centroid_point
+    batch = DEFUZZIFIERS[(name, points)]
+    return lambda x, mu: float(batch(x, mu[None, :])[0])

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .. import model as m
-from .defuzzifiers import DEFUZZIFIERS, Defuzzify, grid
+from .defuzzifiers import DEFUZZIFIERS, Defuzzify, PointDefuzzify, grid, point_defuzzifier
 from .membership import FAMILIES, FloatArray
 from .operators import CONJUNCTIONS, DISJUNCTIONS, HEDGES, NormFn
 
@@ -63,6 +63,8 @@ class MamdaniOutput:
         self.aggregation: NormFn = DISJUNCTIONS[output.aggregate].apply
         self.grouped = output.aggregate == "max"
         self.defuzzify: Defuzzify = DEFUZZIFIERS[(output.defuzzifier, output.points)]
+        self.defuzzify_point: PointDefuzzify = point_defuzzifier(output.defuzzifier,
+                                                                 output.points)
         # norms whose numpy forms never warn on degrees in [0, 1]: a point needs no errstate
         self.quiet = output.implication in QUIET and output.aggregate in QUIET
 
@@ -91,7 +93,7 @@ class MamdaniOutput:
                 for c, w in zip(self.conclusions, strengths, strict=True):
                     mu = self.aggregation(mu, self.implication(np.asarray(w),
                                                                self.table[c.term]))
-            return float(self.defuzzify(self.x, mu[None, :])[0])
+            return self.defuzzify_point(self.x, mu)
 
     def strengths(self, degrees: FloatArray) -> FloatArray:
         """(conclusions, points): each conclusion's weighted, hedged strength."""
