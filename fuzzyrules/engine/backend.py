@@ -98,10 +98,12 @@ class Accelerator:
             self.tables = build_tables(rb, consequents, self.source)
         if backend == "numba" and not numba_available():
             raise BackendError("backend 'numba' needs numba: pip install 'fuzzyrules[fast]'")
-        count = (AUTO_POINTS, self._switch_points) if self._auto and numba_available() else None
-        self.point = self._point(None, count) if self.source else \
-            mamdani_point(rb, consequents, self._names, repair, no_fire) \
-            if self._names is not None else None
+        self.point: PointFn | None = None
+        if self.source is not None:  # with auto, the AUTO_POINTS-th scalar call switches
+            switch = self._switch_points if self._auto and numba_available() else None
+            self.point = self._point(None, (AUTO_POINTS, switch) if switch else None)
+        elif self._names is not None:
+            self.point = mamdani_point(rb, consequents, self._names, repair, no_fire)
         if backend == "numba":
             try:
                 self._load()

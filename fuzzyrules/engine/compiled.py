@@ -201,6 +201,7 @@ def point_function(source: Source, names: tuple[str, ...], core: Callable[..., A
         lines += [f"    if not ({low} <= {x} <= {high}):", f"        {x} = repair({i}, {x})"]
     nd = "".join(f"n{k}, d{k}, " for k in range(len(source.outputs)))
     evaluate = [f"({nd}) = core({tup})"] if core is not None else inlined(source.body)
+    evaluate = evaluate or ["pass"]  # no rules and no outputs: nothing to compute
     lines += ["    try:", *(f"        {s}" for s in evaluate),
               "    except (ArithmeticError, ValueError):", "        return None"]
     for k, out in enumerate(source.outputs):
