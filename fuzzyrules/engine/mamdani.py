@@ -7,6 +7,8 @@ aggregation s-norm in rule order, as FuzzyLite folds them. Under ``max`` the con
 term first merge into their largest strength, which gives the same set (every t-norm is
 monotonic) from one (points, terms, resolution) array. Points go through in sub-blocks that
 keep those arrays near `CELLS` floats, so memory stays bounded whatever the resolution.
+One point (`MamdaniOutput.point`, the scalar path of `mamdani_point`) takes the same steps on
+the table's rows directly, with no block.
 """
 
 from __future__ import annotations
