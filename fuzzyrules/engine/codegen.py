@@ -22,6 +22,8 @@ from .scalar_forms import (
     CONJUNCTION_FORMS,
     DISJUNCTION_FORMS,
     HEDGE_FORMS,
+    difference,
+    gaussian_form,
     literal,
     membership_form,
 )
@@ -29,7 +31,7 @@ from .scalar_forms import (
 if TYPE_CHECKING:
     from ..rule_base import RuleBase
 
-__all__ = ["Source", "Unsupported", "generate"]
+__all__ = ["Output", "Source", "Unsupported", "degrees", "generate", "source"]
 
 _LARGEST = sys.float_info.max  # finite bounds of an `outside allow` input: NaN and inf fail
 
@@ -62,15 +64,13 @@ class Source:
     high: tuple[float, ...]
     strict: tuple[bool, ...]
 
-    def module(self, header: str, *, kernel: bool = True) -> str:
-        """A module defining ``core`` (and ``kernel``), decorated by ``header``'s ``*_jit``."""
+    def module(self, header: str) -> str:
+        """A module defining ``core`` and ``kernel``, decorated by ``header``'s ``*_jit``."""
         xs = ", ".join(f"x{i}" for i in range(self.inputs))
         nd = "".join(f"n{k}, d{k}, " for k in range(len(self.outputs)))
         lines = [header, "", "", "@core_jit", f"def core({xs}):"]
         lines += [f"    {s}" for s in self.body]
         lines += [f"    return ({nd})", ""]
-        if not kernel:
-            return "\n".join(lines)
         arrays = ", ".join([*(f"a{i}" for i in range(self.inputs)),
                             *(f"o{k}" for k in range(len(self.outputs)))])
         lines += ["", "@kernel_jit", f"def kernel({arrays}, start, stop):", "    bad = 0",
@@ -124,7 +124,12 @@ class _Builder:
     def membership(self, p: m.Proposition) -> str:
         term = self.rb.input(p.variable).term(p.term)
         assert term is not None  # semantics resolved every reference
-        form = membership_form(term.family, f"x{self.index[p.variable]}", term.params)
+        x = f"x{self.index[p.variable]}"
+        if term.family == "gaussian":  # terms of one mean share x - mean
+            mean, sigma = term.params
+            d = difference(x, mean)
+            return self.fresh("m", gaussian_form(d if d == x else self.fresh("u", d), sigma))
+        form = membership_form(term.family, x, term.params)
         if form is None:
             raise Unsupported(f"the {term.family} family")
         return self.fresh("m", form)
@@ -178,22 +183,39 @@ def require_simple(rb: RuleBase, consequents: Consequents) -> None:
         raise Unsupported("hedged, aggregated, held or nonlinear consequents")
 
 
+def degrees(rb: RuleBase) -> tuple[list[str], list[str]]:
+    """Statements computing every rule's antecedent degree from x0.., and the expression of
+    each rule's degree (a local or ``1.0``); raises `Unsupported` as `generate` does."""
+    builder, found = _degrees(rb)
+    return builder.lines, found
+
+
+def _degrees(rb: RuleBase) -> tuple[_Builder, list[str]]:
+    builder = _Builder(rb)
+    return builder, [builder.antecedent(rule.antecedent, _norms(rb, rule)) for rule in rb.rules]
+
+
 def generate(rb: RuleBase, consequents: Consequents) -> Source:
     """The source of ``rb``; raises `Unsupported` naming what only numpy evaluates."""
     require_simple(rb, consequents)
-    builder = _Builder(rb)
-    strengths = [builder.antecedent(rule.antecedent, _norms(rb, rule)) for rule in rb.rules]
+    builder, strengths = _degrees(rb)
     matrix = consequents.matrix.tolist()
     lines = builder.lines
-    sums = [_sum(builder, [f"{literal(c)} * {s}" for c, s in zip(row, strengths, strict=True)
-                           if c != 0.0]) for row in matrix]
+    sums = [_sum(builder, [s if c == 1.0 else f"{literal(c)} * {s}"  # 1.0 * s is s
+                           for c, s in zip(row, strengths, strict=True) if c != 0.0])
+            for row in matrix]
     outputs = []
     for k, o in enumerate(consequents.outputs):
         # the numpy path's order: weighted constants, then each coefficient times its input
         num = [sums[o.const], *(f"{sums[col]} * x{i}" for col, i in o.coefs)]
         lines += [f"n{k} = " + " + ".join(num), f"d{k} = {sums[o.den]}"]
         outputs.append(Output(o.name, o.average, o.default, o.clip))
-    return Source(tuple(lines), len(rb.inputs), tuple(outputs),
+    return source(rb, lines, outputs)
+
+
+def source(rb: RuleBase, body: list[str], outputs: list[Output]) -> Source:
+    """A `Source` of ``body`` with ``rb``'s input bounds (finite ones for `outside allow`)."""
+    return Source(tuple(body), len(rb.inputs), tuple(outputs),
                   tuple(-_LARGEST if v.outside == "allow" else v.universe.low
                         for v in rb.inputs),
                   tuple(_LARGEST if v.outside == "allow" else v.universe.high

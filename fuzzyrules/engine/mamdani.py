@@ -7,17 +7,22 @@ aggregation s-norm in rule order, as FuzzyLite folds them. Under ``max`` the con
 term first merge into their largest strength, which gives the same set (every t-norm is
 monotonic) from one (points, terms, resolution) array. Points go through in sub-blocks that
 keep those arrays near `CELLS` floats, so memory stays bounded whatever the resolution.
+One point (`MamdaniOutput.point`, the scalar path of `mamdani_point`) takes the same steps on
+the table's rows directly, with no block.
 """
 
 from __future__ import annotations
 
+import contextlib
+import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .. import model as m
-from .defuzzifiers import DEFUZZIFIERS, Defuzzify, grid
+from .defuzzifiers import DEFUZZIFIERS, Defuzzify, PointDefuzzify, grid, point_defuzzifier
 from .membership import FAMILIES, FloatArray
 from .operators import CONJUNCTIONS, DISJUNCTIONS, HEDGES, NormFn
 
@@ -27,6 +32,7 @@ if TYPE_CHECKING:
 __all__ = ["CELLS", "Conclusion", "MamdaniOutput"]
 
 CELLS = 1 << 18  # floats per temporary array of a sub-block (2 MiB)
+QUIET = frozenset({"min", "product", "max", "probsum", "bounded_sum", "unbounded_sum"})
 
 
 @dataclass(frozen=True)
@@ -59,6 +65,37 @@ class MamdaniOutput:
         self.aggregation: NormFn = DISJUNCTIONS[output.aggregate].apply
         self.grouped = output.aggregate == "max"
         self.defuzzify: Defuzzify = DEFUZZIFIERS[(output.defuzzifier, output.points)]
+        self.defuzzify_point: PointDefuzzify = point_defuzzifier(output.defuzzifier,
+                                                                 output.points)
+        # norms whose numpy forms never warn on degrees in [0, 1]: a point needs no errstate
+        self.quiet = output.implication in QUIET and output.aggregate in QUIET
+
+    def point(self, degrees: Sequence[float]) -> float:
+        """`evaluate` at one point, from its rules' degrees as floats, with no blocks: the
+        same operations on the same grid, so the same number."""
+        if not self.conclusions:
+            return math.nan
+        strengths: list[float] = []
+        for c in self.conclusions:
+            w: Any = degrees[c.rule] * c.weight  # a hedge gives a numpy scalar
+            for hedge in reversed(c.hedges):
+                w = HEDGES[hedge].apply(w)
+            strengths.append(float(w))
+        with contextlib.nullcontext() if self.quiet else \
+                np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            if self.grouped:
+                merged = [0.0] * len(self.table)
+                for c, w in zip(self.conclusions, strengths, strict=True):
+                    if w > merged[c.term]:
+                        merged[c.term] = w
+                implied = self.implication(np.array(merged)[:, None], self.table)
+                mu = np.max(implied, axis=0, initial=0.0)
+            else:
+                mu = np.zeros(self.x.size)
+                for c, w in zip(self.conclusions, strengths, strict=True):
+                    mu = self.aggregation(mu, self.implication(np.asarray(w),
+                                                               self.table[c.term]))
+            return self.defuzzify_point(self.x, mu)
 
     def strengths(self, degrees: FloatArray) -> FloatArray:
         """(conclusions, points): each conclusion's weighted, hedged strength."""

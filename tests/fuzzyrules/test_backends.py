@@ -7,6 +7,7 @@ difference of weighted terms, and its own relative error is that of the terms, n
 from __future__ import annotations
 
 import importlib.util
+import math
 import sys
 from pathlib import Path
 
@@ -285,3 +286,34 @@ def test_a_change_of_the_generated_module_compiles_a_new_one(
     assert len(first) == 1 and first < second and len(second) == 2
     [new] = second - first
     assert new.read_text().count("# changed") == 1
+
+
+@needs_numba
+def test_auto_switches_to_numba_after_enough_scalar_calls(monkeypatch: pytest.MonkeyPatch
+                                                          ) -> None:
+    monkeypatch.setattr(backend_module, "AUTO_POINTS", 20)
+    rb = fuzzyrules.load(ROOT / "robot" / "rulebases" / "reward.rules")
+    engine = rb.compile()
+    numpy_engine = rb.compile(backend="numpy")
+    rng = np.random.default_rng(5)
+    for call in range(40):
+        point = {name: float(v) for name, v in zip(engine.inputs, rng.uniform(0, 1, 4),
+                                                   strict=True)}
+        assert engine.backend == ("numpy" if call < 20 else "numba")
+        _close({k: np.asarray(v) for k, v in engine.evaluate(**point).items()},
+               {k: np.asarray(v) for k, v in numpy_engine.evaluate(**point).items()})
+    assert numpy_engine.backend == "numpy"
+    with pytest.raises(InputError, match="FR503 input 'obstacle' is NaN"):
+        engine.evaluate(obstacle=math.nan, danger=0.0, free=0.0, target=0.0)
+
+
+def test_point_path_nests_long_folds_only_so_deep() -> None:
+    # 40 propositions fold into 39 single-use locals: written inline up to a depth, then kept
+    chain = " and ".join(f"x is {'very ' * (k % 3)}a" for k in range(40))
+    rb = fuzzyrules.loads("input x on [0, 1]:\n    a = triangle(0, 1, 2)\n"
+                          f"output y : weighted_average, default 0\nand = product\n"
+                          f"if {chain} then y = 1 + 2 * x\nif x is not a then y = 3\n")
+    engine = rb.compile(backend="numpy")
+    for x in (0.0, 0.3, 0.97, 1.0):
+        _close({k: np.asarray([v]) for k, v in engine.evaluate(x=x).items()},
+               engine.evaluate(x=np.array([x])))  # an array: the general path
