@@ -191,6 +191,8 @@ def degrees(rb: RuleBase) -> tuple[list[str], list[str]]:
 
 
 def _degrees(rb: RuleBase) -> tuple[_Builder, list[str]]:
+    if rb.chained:  # a condition on an output reads rule rows, which the statements do not keep
+        raise Unsupported("conditions on outputs (chained rules)")
     builder = _Builder(rb)
     return builder, [builder.antecedent(rule.antecedent, _norms(rb, rule)) for rule in rb.rules]
 

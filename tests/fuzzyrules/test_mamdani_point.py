@@ -89,10 +89,9 @@ def test_point_path_agrees_with_the_general_path_on_random_systems(
 @pytest.mark.parametrize("path", sorted(p.relative_to(CONFORMANCE).as_posix() for p in
                                         (CONFORMANCE / "pyfuzzylite" / "mamdani").rglob("*.fll")))
 def test_point_path_agrees_on_the_conformance_systems(path: str) -> None:
-    try:
-        rb = fuzzyrules.load(CONFORMANCE / path)
-    except fuzzyrules.RuleBaseError:
-        pytest.skip("refused by the loader (its test says why)")
+    rb = fuzzyrules.load(CONFORMANCE / path)
+    if rb.chained:
+        pytest.skip("conditions on outputs take the general path (test_chained.py)")
     if rb.compile()._accelerator.point is None:
         pytest.skip("a norm or family the generated code does not express")
     rng = np.random.default_rng(0)
