@@ -21,7 +21,7 @@ from .consequents import Consequents
 from .scalar_forms import (
     CONJUNCTION_FORMS,
     DISJUNCTION_FORMS,
-    HEDGE_FORMS,
+    hedge_form,
     literal,
     membership_form,
 )
@@ -131,7 +131,7 @@ class _Builder:
 
     def hedged(self, degree: str, hedges: tuple[str, ...]) -> str:
         for hedge in reversed(hedges):
-            degree = self.fresh("h", HEDGE_FORMS[hedge].format(m=degree))
+            degree = self.fresh("h", hedge_form(hedge).format(m=degree))
         return degree
 
     def proposition(self, p: m.Proposition) -> str:

@@ -18,7 +18,7 @@ from ..errors import InputError
 from .formulas import Formula, compile_formula
 from .mamdani import MamdaniOutput
 from .membership import FloatArray
-from .operators import DISJUNCTIONS, HEDGES, NormFn
+from .operators import DISJUNCTIONS, NormFn, hedge
 from .tsukamoto import inverse
 
 if TYPE_CHECKING:
@@ -147,8 +147,8 @@ class Consequents:
         z: FloatArray | m.Term
         for s in o.special:
             w = strengths[s.rule] * s.weight
-            for hedge in reversed(s.hedges):
-                w = HEDGES[hedge].apply(w)
+            for name in reversed(s.hedges):
+                w = hedge(name).apply(w)
             if o.aggregate is not None and s.key in groups:
                 previous, z = groups[s.key]
                 groups[s.key] = (o.aggregate(previous, w), z)
@@ -226,8 +226,8 @@ class Consequents:
                 term = rb.output(a.output).term(a.term or "")
                 assert term is not None
                 w = degrees[r] * rule.weight
-                for hedge in reversed(a.hedges):
-                    w = HEDGES[hedge].apply(w)
+                for name in reversed(a.hedges):
+                    w = hedge(name).apply(w)
                 z = inverse(term.family, term.params, w)
             elif a.value is not None:
                 z = np.full(x.shape[1], a.value.constant)

@@ -11,7 +11,7 @@ import numpy as np
 
 from .. import model as m
 from .membership import FAMILIES, FloatArray
-from .operators import HEDGES
+from .operators import hedge
 
 if TYPE_CHECKING:
     from ..rule_base import RuleBase
@@ -83,7 +83,7 @@ def proposition_degrees(rb: RuleBase, rule: m.Rule, block: FloatArray,
             term = rb.input(p.variable).term(p.term)
             assert term is not None  # resolve checked every reference
             mu = FAMILIES[term.family].membership(block[index[p.variable]], term.params)
-        for hedge in reversed(p.hedges):
-            mu = HEDGES[hedge].apply(mu)
+        for name in reversed(p.hedges):
+            mu = hedge(name).apply(mu)
         found.append((p, float(mu[0]) if not shape else np.reshape(mu, tuple(shape))))
     return tuple(found)

@@ -19,7 +19,7 @@ import numpy as np
 from .. import model as m
 from .defuzzifiers import DEFUZZIFIERS, Defuzzify, grid
 from .membership import FAMILIES, FloatArray
-from .operators import CONJUNCTIONS, DISJUNCTIONS, HEDGES, NormFn
+from .operators import CONJUNCTIONS, DISJUNCTIONS, NormFn, hedge
 
 if TYPE_CHECKING:
     from ..rule_base import RuleBase
@@ -65,8 +65,8 @@ class MamdaniOutput:
         found = np.empty((len(self.conclusions), degrees.shape[1]))
         for k, c in enumerate(self.conclusions):
             w = degrees[c.rule] * c.weight
-            for hedge in reversed(c.hedges):
-                w = HEDGES[hedge].apply(w)
+            for name in reversed(c.hedges):
+                w = hedge(name).apply(w)
             found[k] = w
         return found
 

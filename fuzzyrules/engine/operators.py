@@ -6,15 +6,19 @@ non-associative ones evaluate the same in both tools.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
+from fractions import Fraction
+from functools import lru_cache
 
 import numpy as np
 import numpy.typing as npt
 
 from .membership import FloatArray
 
-__all__ = ["CONJUNCTIONS", "DISJUNCTIONS", "HEDGES", "Hedge", "Norm"]
+__all__ = ["CONJUNCTIONS", "DISJUNCTIONS", "HEDGES", "Hedge", "Norm", "hedge", "power_hedge",
+           "power_hedge_exponent"]
 
 HedgeFn = Callable[[FloatArray], FloatArray]
 NormFn = Callable[[FloatArray, FloatArray], FloatArray]
@@ -51,6 +55,42 @@ HEDGES: dict[str, Hedge] = {
               "sqrt(mu / 2) below 0.5, 1 - sqrt((1 - mu) / 2) above"),
     )
 }
+
+
+# `power(3)`, `power(1/3)`: a degree raised to a positive rational exponent (Octave's
+# fuzzy-logic-toolkit hedged MF indices, whose `.30` cubes)
+_POWER = re.compile(r"power\(([0-9]+)(?:/([0-9]+))?\)")
+
+
+def power_hedge(exponent: Fraction) -> str:
+    """The hedge that raises a degree to ``exponent``, in its canonical spelling."""
+    if exponent <= 0:
+        raise ValueError(f"a power hedge needs an exponent above 0, found {exponent}")
+    return f"power({exponent})"
+
+
+@lru_cache(maxsize=256)
+def hedge(name: str) -> Hedge:
+    """The hedge called ``name``: a word of `HEDGES` or a power hedge such as ``power(1/3)``;
+    `KeyError` for anything else (also a power whose exponent is 0 or not canonical)."""
+    if name in HEDGES:
+        return HEDGES[name]
+    found = _POWER.fullmatch(name)
+    if found is None or power_hedge_exponent(name) is None:
+        raise KeyError(name)
+    exponent = float(Fraction(int(found[1]), int(found[2] or 1)))
+    return Hedge(name, lambda mu: np.power(mu, exponent), f"mu^{found[1]}"
+                 + (f"/{found[2]}" if found[2] else ""), exponent=exponent)
+
+
+def power_hedge_exponent(name: str) -> Fraction | None:
+    """The exponent of a canonically spelled power hedge (``power(3/2)``), else None."""
+    found = _POWER.fullmatch(name)
+    if found is None or int(found[2] or 1) == 0:
+        return None
+    exponent = Fraction(int(found[1]), int(found[2] or 1))
+    return exponent if exponent > 0 and power_hedge(exponent) == name else None
+
 
 
 def _where(cond: npt.NDArray[np.bool_], a: FloatArray | float, b: FloatArray | float

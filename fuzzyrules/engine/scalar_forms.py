@@ -12,7 +12,10 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 
-__all__ = ["CONJUNCTION_FORMS", "DISJUNCTION_FORMS", "HEDGE_FORMS", "literal", "membership_form"]
+from .operators import hedge
+
+__all__ = ["CONJUNCTION_FORMS", "DISJUNCTION_FORMS", "HEDGE_FORMS", "hedge_form", "literal",
+           "membership_form"]
 
 
 def literal(v: float) -> str:
@@ -103,6 +106,15 @@ HEDGE_FORMS: dict[str, str] = {
     "extremely": "(2.0 * ({m} * {m}) if {m} <= 0.5 else 1.0 - 2.0 * ((1.0 - {m}) * (1.0 - {m})))",
     "seldom": "(sqrt(0.5 * {m}) if {m} <= 0.5 else 1.0 - sqrt(0.5 * (1.0 - {m})))",
 }
+
+
+
+def hedge_form(name: str) -> str:
+    """The form of hedge ``name``: a word of `HEDGE_FORMS` or a power hedge."""
+    if name in HEDGE_FORMS:
+        return HEDGE_FORMS[name]
+    return f"{{m}} ** {literal(hedge(name).exponent or 0.0)}"
+
 
 _MIN = "({a} if {a} < {b} else {b})"
 _MAX = "({a} if {a} > {b} else {b})"

@@ -15,7 +15,7 @@ import numpy as np
 
 from .. import model as m
 from .membership import FAMILIES, FloatArray
-from .operators import CONJUNCTIONS, DISJUNCTIONS, HEDGES, NormFn
+from .operators import CONJUNCTIONS, DISJUNCTIONS, NormFn, hedge
 
 if TYPE_CHECKING:
     from ..rule_base import RuleBase
@@ -94,14 +94,14 @@ class GaussianProductLayer:
             error = 0.0
             for p in props:
                 if p.term == m.ANY:  # a factor of 1, unless a hedge such as `not` changes it
-                    if any(HEDGES[h].exponent is None for h in p.hedges):
+                    if any(hedge(h).exponent is None for h in p.hedges):
                         return None
                     continue
                 variable = rb.input(p.variable)
                 term = variable.term(p.term)
                 h = 1.0
-                for hedge in p.hedges:
-                    power = HEDGES[hedge].exponent
+                for name in p.hedges:
+                    power = hedge(name).exponent
                     if power is None:
                         return None
                     h *= power
@@ -190,8 +190,8 @@ class GeneralLayer:
         literals = uses[self.literal_use]
         for k, hedges in self.hedged:
             mu = literals[k]
-            for hedge in reversed(hedges):
-                mu = HEDGES[hedge].apply(mu)
+            for name in reversed(hedges):
+                mu = hedge(name).apply(mu)
             literals[k] = mu
         return literals
 
@@ -201,8 +201,8 @@ class GeneralLayer:
             return mu[arg]
         if kind == "any":
             one = np.ones(mu.shape[1])
-            for hedge in reversed(arg):
-                one = HEDGES[hedge].apply(one)
+            for name in reversed(arg):
+                one = hedge(name).apply(one)
             return one
         if kind == "not":
             return 1.0 - self._run(arg, mu, ops)

@@ -102,6 +102,8 @@ class _Program:
             register = self.emit(("m", variable, term.family, params), k.MEMBERSHIP,
                                  _FAMILIES[term.family], variable, 0, params)
         for hedge in reversed(p.hedges):
+            if hedge not in _HEDGES:
+                raise Unsupported(f"the {hedge} hedge")
             register = self.emit(("h", hedge, register), k.HEDGE, _HEDGES[hedge], register, 0)
         return register
 

@@ -27,7 +27,7 @@ from .fcl_reader import DEFAULT_RESOLUTION, MAMDANI, loads
 from .fll_formula import formula_name_problem, write_formula
 from .fll_terms import write_input_term
 from .reading import MAX_NESTING
-from .writing import ExportError, foreign_names, widened
+from .writing import ExportError, foreign_names, refuse_power_hedges, widened
 
 __all__ = ["dumps", "loads"]
 
@@ -296,6 +296,7 @@ class _Writer:
             rule.id.isidentifier() or rule.id.isdigit()) and rule.id.lower() not in _RESERVED \
             else str(number)
         weight = f" with {_n(rule.weight)}" if rule.weight != 1.0 else ""
+        refuse_power_hedges(rule, "FCL")
         return (f"RULE {label} : if {self.condition(rule.antecedent, rule)} then "
                 f"{self.conclusion(a, rule)}{weight};")
 

@@ -2,7 +2,8 @@
 (see `fis_reader`), `dumps` writes them.
 
 MATLAB has one AND and one OR for the whole system, rules that AND or OR their inputs' terms
-(each input once, possibly NOT), constant and linear output MFs, and no default: an output no
+(each input once, possibly NOT, possibly raised to a power by the Octave fuzzy-logic-toolkit's
+hedged MF index, ``1.30``), constant and linear output MFs, and no default: an output no
 rule fires for takes the middle of its range, so a default is written as the middle of a
 range around it. A Mamdani system is written when every output is a Mamdani output on
 MATLAB's grid (``points 101``) with one defuzzifier, implication and aggregation. What MATLAB
@@ -13,8 +14,10 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator
+from fractions import Fraction
 
 from .. import model as m
+from ..engine.operators import HEDGES, power_hedge_exponent
 from ..language.printer import format_number
 from ..rule_base import RuleBase
 from .fis_reader import FUZZYLITE_ANY, MATLAB_POINTS, MF_TYPES, READ_ONLY, loads
@@ -141,8 +144,9 @@ class _Writer:
                 raise ExportError(f"MATLAB has one {key} per system; the outputs here differ")
 
     def register(self, a: m.Assignment, rule: m.Rule) -> None:
-        if a.hedges:
-            raise ExportError(f"{rule.label}: MATLAB has no hedges on consequents")
+        if a.hedges and self.mamdani:
+            raise ExportError(f"{rule.label}: a hedged MF index on a Mamdani output hedges "
+                              "the output's MF in Octave, not the rule's activation")
         if self.mamdani:
             self.index[(a.output, a.term)] = [t.name for t in
                                               self.rb.output(a.output).terms].index(
@@ -252,40 +256,76 @@ class _Writer:
             connective, literals = self.condition(rule)
             conditions = [str(literals.get(v.name, 0)) for v in self.rb.inputs]
             assigned = {a.output: a for a in rule.consequents}
-            conclusions = [str(self.index[(o.name, a.term if a.term is not None
-                                           else a.formula or a.value)])
+            conclusions = [_indexed(self.index[(o.name, a.term if a.term is not None
+                                                else a.formula or a.value)],
+                                    self.hedge_code(a.hedges, rule, output=True))
                            if (a := assigned.get(o.name)) else "0" for o in self.rb.outputs]
             yield f"{' '.join(conditions)}, {' '.join(conclusions)} ({_n(rule.weight)}) : " \
                   f"{connective}"
 
-    def condition(self, rule: m.Rule) -> tuple[int, dict[str, int | float]]:
-        """(1 for AND, 2 for OR) and each input's signed MF index; in FuzzyLite's .fis a
-        rule of ``x is any`` alone has index 0.99 for ``x``."""
+    def condition(self, rule: m.Rule) -> tuple[int, dict[str, float | str]]:
+        """(1 for AND, 2 for OR) and each input's signed MF index with its hedge code
+        (``-2.30``: not power(3) of MF 2); in FuzzyLite's .fis a rule of ``x is any`` alone
+        has index 0.99 for ``x``."""
         a = rule.antecedent
         operands = a.operands if isinstance(a, (m.And, m.Or)) else (a,)
-        literals: dict[str, int | float] = {}
+        literals: dict[str, float | str] = {}
         anys: list[str] = []
         refused = ExportError(f"{rule.label}: MATLAB rules AND or OR one term per input, "
                               "each possibly NOT; this condition is not one of those")
         for operand in operands:
             negated = isinstance(operand, m.Not)
             p = operand.operand if isinstance(operand, m.Not) else operand
-            if not isinstance(p, m.Proposition) or p.hedges not in ((), ("not",)) or \
-                    p.variable in literals:
+            if not isinstance(p, m.Proposition) or p.variable in literals:
                 raise refused
-            negated ^= p.hedges == ("not",)
+            powers = p.hedges[1:] if p.hedges[:1] == ("not",) else p.hedges
+            negated ^= powers != p.hedges
+            if p.term == m.ANY and powers:
+                raise refused
             if p.term == m.ANY and not negated and not isinstance(a, m.Or):
                 anys.append(p.variable)
                 continue  # 'x is any' leaves a conjunction as it is
             if p.term == m.ANY:
                 raise refused
             index = [t.name for t in self.rb.input(p.variable).terms].index(p.term) + 1
-            literals[p.variable] = -index if negated else index
+            literals[p.variable] = _indexed(-index if negated else index,
+                                            self.hedge_code(powers, rule, output=False))
         if not literals and anys and self.fuzzylite:
             literals = dict.fromkeys(anys, FUZZYLITE_ANY)
         if not literals:
             raise refused
         return (2 if isinstance(a, m.Or) else 1), literals
+
+    def hedge_code(self, hedges: tuple[str, ...], rule: m.Rule, output: bool) -> int:
+        """The hedge of an MF index, 100 times its fraction, as Octave's fuzzy-logic-toolkit
+        reads it: the code / 10 is the power of the membership on an input and the inverse
+        power of the activation on an output (``.30``: power(3), power(1/3)); 0 for none.
+        FuzzyLite reads the codes as its own hedges, which agree on inputs' .05, .20, .40."""
+        exponent = Fraction(1)
+        for name in hedges:
+            word = HEDGES.get(name)  # very and somewhat are powers too
+            power = Fraction(word.exponent) if word is not None and word.exponent else \
+                power_hedge_exponent(name)
+            if power is None:
+                raise ExportError(f"{rule.label}: .fis has no hedge '{name}' (its hedged MF "
+                                  "indices raise a degree to a power)")
+            exponent *= power
+        code = (10 / exponent if output else 10 * exponent) if exponent != 1 else Fraction(0)
+        where = "the activation of an output" if output else "an input's degree"
+        if code.denominator != 1 or not 0 <= code < 100:
+            raise ExportError(f"{rule.label}: .fis cannot raise {where} to the power "
+                              f"{exponent} (its hedged MF indices k.01 to k.99 raise it to "
+                              + ("10 / 1 ... 10 / 99)" if output else "0.1 ... 9.9)"))
+        if self.fuzzylite and (code not in (0, 5, 20, 40) or (output and code)):
+            raise ExportError(f"{rule.label}: FuzzyLite, the one tool that reads this .fis "
+                              "('function' MFs), reads hedged MF indices as its own hedges: "
+                              "only very and somewhat on an input mean the same there")
+        return int(code)
+
+
+def _indexed(k: int, code: int) -> str:
+    """MF index ``k`` with hedge code ``code`` (``1.30``), or ``k`` itself without one."""
+    return f"{k}.{code:02d}" if code else str(k)
 
 
 def dumps(rb: RuleBase) -> str:

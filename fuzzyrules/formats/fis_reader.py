@@ -15,7 +15,9 @@ and ``Type='tsukamoto'`` (monotonic output MFs) exist only in FuzzyLite, so thei
 outputs take FuzzyLite's grid: midpoints of `HYBRID_RESOLUTION` divisions. So do FuzzyLite's
 ``'function'`` output MFs (formulas, read as the FLL reader reads them), its rule index
 ``0.99`` (``x is any``) and its ``Default``, ``LockPrevious`` and ``LockRange`` output lines; a
-file with a ``'function'`` MF is FuzzyLite's alone, so its outputs default to NaN.
+file with a ``'function'`` MF is FuzzyLite's alone, so its outputs default to NaN. Hedged MF
+indices (``1.30``) are read as the tool that wrote the file reads them: FuzzyLite's hedge
+words when its first line is FuzzyLite's, else the Octave fuzzy-logic-toolkit's powers.
 """
 
 from __future__ import annotations
@@ -23,9 +25,11 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass, field, replace
+from fractions import Fraction
 from typing import Literal
 
 from .. import model as m
+from ..engine.operators import power_hedge
 from ..errors import Span
 from ..language.arithmetic import did_you_mean
 from ..rule_base import RuleBase
@@ -35,7 +39,7 @@ from .fll_formula import function_assignment
 from .names import Names, kept
 from .reading import Failed, Reader, Token, words
 
-__all__ = ["FUZZYLITE_ANY", "MF_TYPES", "READ_ONLY", "loads"]
+__all__ = ["FUZZYLITE_ANY", "FUZZYLITE_HEDGES", "MF_TYPES", "READ_ONLY", "loads"]
 
 # MATLAB type -> our family, and for each of our parameters its index in MATLAB's list
 MF_TYPES: dict[str, tuple[str, tuple[int, ...]]] = {
@@ -76,10 +80,18 @@ _NORMS = {
                  "einstein_sum": "einstein_sum", "hamacher_sum": "hamacher_sum"},
 }
 _DEFUZZ = ("wtaver", "wtsum")
-# the engine's hedges that are powers, by the power they raise a degree to
-_POWERS: dict[float, tuple[str, ...]] = {1.0: (), 2.0: ("very",), 0.5: ("somewhat",),
-                                         4.0: ("very", "very"),
-                                         0.25: ("somewhat", "somewhat")}
+# the engine's hedge words that are powers, by the power they raise a degree to; any other
+# power of an Octave hedged MF index is a power hedge (`power(3)`)
+_POWERS: dict[Fraction, tuple[str, ...]] = {
+    Fraction(1): (), Fraction(2): ("very",), Fraction(1, 2): ("somewhat",),
+    Fraction(4): ("very", "very"), Fraction(1, 4): ("somewhat", "somewhat")}
+# FuzzyLite's hedged MF indices (its FisImporter), by 100 times the index's fraction
+FUZZYLITE_HEDGES: dict[int, tuple[str, ...]] = {
+    0: (), 1: ("seldom",), 5: ("somewhat",), 20: ("very",), 30: ("extremely",),
+    40: ("very", "very")}
+# the first line FuzzyLite's FisExporter writes, which tells its hedged indices from Octave's
+_FUZZYLITE_HEADER = re.compile(r"\A\s*#\s*Code automatically generated with fuzzylite\b",
+                               re.IGNORECASE)
 _TYPES = ("sugeno", "mamdani", "tsukamoto", "hybrid")
 FUZZYLITE_ANY = 0.99  # FuzzyLite's index of `x is any` (MF 0, hedge .99)
 _CONSEQUENTS = ("constant", "linear", "function")  # Sugeno MFs; 'function' is FuzzyLite's
@@ -185,6 +197,7 @@ class _Import:
         self.outputs: list[tuple[m.OutputVariable, list[m.Assignment]]] = []
         self.methods: dict[str, Token] = {}  # where AndMethod and OrMethod are set
         self.norms: dict[str, str | None] = {}
+        self.by_fuzzylite = bool(_FUZZYLITE_HEADER.match(reader.text))  # its hedged indices
 
     def section(self, head: str) -> _Section:
         if head not in self.by_head:
@@ -389,10 +402,9 @@ class _Import:
     # --- rules -------------------------------------------------------------------------
 
     def indices(self, token: Token, text: str, offset: int, count: int, what: str
-                ) -> list[tuple[int, Token, float]]:
-        """Each MF index of a rule with the exponent of its Octave hedge: ``2.20`` is MF 2
-        with hedge 2.0 (the fuzzy-logic-toolkit's ``round(100 * fraction) / 10``), 1 when
-        the index is whole."""
+                ) -> list[tuple[int, Token, int]]:
+        """Each MF index of a rule with its hedge code, 100 times its fraction (both
+        toolkits round it so: ``2.20`` is MF 2 with code 20), 0 when the index is 0."""
         found = words(text, token.line, token.column + offset)
         if len(found) != count:
             raise self.reader.fail(found[0] if found else token, "FR201", f"a rule lists one "
@@ -401,20 +413,25 @@ class _Import:
         for t in found:
             value = self.reader.number(t, "an MF index")
             k = int(math.copysign(math.floor(abs(value)), value))
-            hedge = round(100 * (abs(value) - abs(k))) / 10 if k else 0.0
-            indices.append((k, t, hedge or 1.0))
+            indices.append((k, t, round(100 * (abs(value) - abs(k))) if k else 0))
         return indices
 
-    def hedges(self, t: Token, power: float, where: str) -> tuple[str, ...]:
-        """The hedges that raise a degree to ``power``: Octave's hedged MF index on an input
-        raises the membership to the hedge, on a Sugeno output the activation to its
-        inverse (``.20`` is very on an input, somewhat on an output)."""
-        if power in _POWERS:
-            return _POWERS[power]
-        raise self.reader.fail(t, "FR202", f"MF index {t.text} is an Octave fuzzy-logic-"
-                               f"toolkit hedge that raises the {where} to the power "
-                               f"{power:g}, which no hedge here does (very is ^2, somewhat "
-                               "^0.5: the hedges .05, .10, .20 and .40 are read)")
+    def hedges(self, t: Token, code: int, output: bool) -> tuple[str, ...]:
+        """The hedges of hedge code ``code``, as the tool that wrote the file reads them.
+        FuzzyLite's: its words (``.3`` is its extremely, a contrast). Octave's: the
+        membership raised to the code / 10 on an input, the activation to its inverse on a
+        Sugeno output (``.20`` is very on an input, somewhat on an output; ``.30`` is
+        power(3), power(1/3))."""
+        if self.by_fuzzylite:
+            if code in FUZZYLITE_HEDGES:
+                return FUZZYLITE_HEDGES[code]
+            raise self.reader.fail(t, "FR202", f"MF index {t.text} is not one of FuzzyLite's "
+                                   "hedged indices (.01 seldom, .05 somewhat, .2 very, "
+                                   ".3 extremely, .4 very very, .99 any)")
+        if not code:
+            return ()
+        power = Fraction(10, code) if output else Fraction(code, 10)
+        return _POWERS.get(power) or (power_hedge(power),)
 
     def rule(self, token: Token) -> m.Rule:
         found = _RULE.match(token.text)
@@ -442,23 +459,32 @@ class _Import:
             raise self.reader.fail(connective, "FR108", f"this rule uses {key[:-6].upper()}, "
                                    f"and {key} is empty (line {where.line})")
         assignments = []
-        for (output, consequents), (k, t, hedge) in zip(self.outputs, conclusions,
-                                                        strict=True):
+        earlier: tuple[str, ...] = ()  # FuzzyLite hedges the activation in place (as in FLL)
+        for (output, consequents), (k, t, code) in zip(self.outputs, conclusions,
+                                                       strict=True):
             if k < 0 or k > len(consequents):
                 raise self.reader.fail(t, "FR101", f"output '{output.name}' has "
                                        f"{len(consequents)} MFs, found index {k}")
+            if k and code and output.implication is not None and not self.by_fuzzylite:
+                raise self.reader.fail(t, "FR202", f"MF index {t.text} is an Octave fuzzy-logic-"
+                                       "toolkit hedge on a Mamdani output, which hedges the "
+                                       "output's MF, not the rule's activation as hedges do "
+                                       "here")
             if k:
+                hedges = self.hedges(t, code, output=True)
+                if self.by_fuzzylite:
+                    hedges = earlier = (*hedges, *earlier)
                 assignments.append(replace(consequents[k - 1], span=self.reader.span(t),
-                                           hedges=self.hedges(t, 1 / hedge, "activation")))
+                                           hedges=hedges))
         if not assignments:
             raise self.reader.fail(token, "FR202", "a rule that assigns no output")
         return m.Rule(antecedent, tuple(assignments), weight, span=span)
 
 
-    def antecedent(self, token: Token, conditions: list[tuple[int, Token, float]],
+    def antecedent(self, token: Token, conditions: list[tuple[int, Token, int]],
                    conjunction: bool, span: Span) -> m.Antecedent:
         props: list[m.Antecedent] = []
-        for variable, (k, t, hedge) in zip(self.inputs, conditions, strict=True):
+        for variable, (k, t, code) in zip(self.inputs, conditions, strict=True):
             if k == 0 and self.reader.number(t) == FUZZYLITE_ANY:
                 props.append(m.Proposition(variable.name, m.ANY, (), self.reader.span(t)))
             if k == 0:
@@ -468,7 +494,7 @@ class _Import:
                                        f"{len(variable.terms)} MFs, found index {k}")
             hedges = ("not",) if k < 0 else ()
             props.append(m.Proposition(variable.name, variable.terms[abs(k) - 1].name,
-                                       hedges + self.hedges(t, hedge, "membership degree"),
+                                       hedges + self.hedges(t, code, output=False),
                                        self.reader.span(t)))
         if not props:
             raise self.reader.fail(token, "FR202", "a rule with no condition (every input "

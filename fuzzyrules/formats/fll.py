@@ -21,7 +21,7 @@ from .fll_formula import FORMULA_WORDS, write_formula
 from .fll_reader import MAMDANI, loads
 from .fll_sections import fuzzylite_identifier
 from .fll_terms import SNORMS, TNORMS, write_input_term
-from .writing import ExportError, foreign_names, widened
+from .writing import ExportError, foreign_names, refuse_power_hedges, widened
 
 __all__ = ["ExportError", "dumps", "loads"]
 
@@ -166,6 +166,7 @@ class _Writer:
         return _CONJUNCTIONS[found.pop()] if found else "none"
 
     def rule(self, rule: m.Rule) -> Iterator[str]:
+        refuse_power_hedges(rule, "FLL")
         condition = self.antecedent(rule.antecedent, rule)
         weight = f" with {_n(rule.weight)}" if rule.weight != 1.0 else ""
         for group in _conclusion_groups(rule.consequents):

@@ -6,11 +6,13 @@ import math
 from collections.abc import Callable, Iterable
 
 from .. import model as m
+from ..engine.operators import HEDGES
 from ..errors import ExportError
 from ..rule_base import RuleBase
 from .names import ELEMENT, Names
 
-__all__ = ["ExportError", "consequent_values", "foreign_names", "output_range", "widened"]
+__all__ = ["ExportError", "consequent_values", "foreign_names", "output_range",
+           "refuse_power_hedges", "widened"]
 
 
 def foreign_names(names: Iterable[str], problem: Callable[[str], str | None], target: str
@@ -66,3 +68,15 @@ def widened(o: m.OutputVariable) -> tuple[float, float]:
                           "there")
     half = 0.5 * (o.universe.high - o.universe.low) / (o.resolution - 1)
     return o.universe.low - half, o.universe.high + half
+
+
+def refuse_power_hedges(rule: m.Rule, target: str) -> None:
+    """`ExportError` naming a power hedge of ``rule`` (``power(3)``): FuzzyLite's hedges, in
+    FLL and in FCL, are its words, none of which is a cube or another power."""
+    hedges = [h for p in m.propositions(rule.antecedent) for h in p.hedges] + \
+        [h for a in rule.consequents for h in a.hedges]
+    power = next((h for h in hedges if h not in HEDGES), None)
+    if power is not None:
+        raise ExportError(f"{rule.label}: {target} has no power hedge '{power}' "
+                          "(FuzzyLite's hedges are not, very, somewhat, extremely, seldom, "
+                          "any); write it to .rules or .fis")

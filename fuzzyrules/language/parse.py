@@ -317,6 +317,15 @@ class _Builder(Transformer[Token, Any]):
     def modifier(self, meta: Meta, c: list[Token]) -> Token:
         return c[0]
 
+    def power_modifier(self, meta: Meta, c: list[Token | None]) -> Token:
+        """``power(3)``, ``power(1/3)``: one hedge token spelled as written, its span the
+        whole call (resolution checks the word and the exponent)."""
+        word, numerator, denominator = c
+        assert word is not None and numerator is not None
+        text = f"{word}({numerator}" + (f"/{denominator})" if denominator else ")")
+        return Token("NAME", text, line=meta.line, column=meta.column, end_line=meta.end_line,
+                     end_column=meta.end_column)
+
     # consequents
     def consequents(self, meta: Meta, c: list[t.ConsequentDecl]) -> list[t.ConsequentDecl]:
         return list(c)

@@ -8,12 +8,14 @@ raises `Failed` so the caller skips that statement.
 from __future__ import annotations
 
 import dataclasses
+import re
 from collections.abc import Iterator, Mapping
+from fractions import Fraction
 from typing import Protocol
 
 from .. import model as m
 from ..engine.formulas import check_formula
-from ..engine.operators import HEDGES
+from ..engine.operators import HEDGES, power_hedge
 from ..engine.tsukamoto import INVERSES
 from ..errors import Span
 from . import tree as t
@@ -112,18 +114,35 @@ class RuleStatements:
         if variable is None:
             self._unknown_input(p)
         assert variable is not None
-        for hedge, span in zip(p.hedges, p.hedge_spans, strict=True):
-            if hedge not in HEDGES:
-                known = [*HEDGES, *(tm.name for tm in variable.terms)]
-                raise self.owner.error(span, "FR107", f"unknown hedge '{hedge}'"
-                                       f"{did_you_mean(hedge, known)}")
+        known = [*HEDGES, *(tm.name for tm in variable.terms)]
+        hedges = tuple(self.hedge(h, span, known)
+                       for h, span in zip(p.hedges, p.hedge_spans, strict=True))
         if variable.term(p.term) is None and p.term != m.ANY:
             if p.term in self.owner.invalid_terms:  # its definition's error says enough
                 raise Failed
             names = [x.name for x in variable.terms]
             raise self.owner.error(p.term_span, "FR101", f"unknown term '{p.term}' of input "
                                    f"'{name}'{did_you_mean(p.term, names)}")
-        return dataclasses.replace(p, variable=name, indices=())
+        return dataclasses.replace(p, variable=name, indices=(), hedges=hedges)
+
+    def hedge(self, name: str, span: Span, known: list[str]) -> str:
+        """A hedge word, or a power hedge in its canonical spelling (``power(1.5)`` is
+        ``power(3/2)``); FR107 for anything else."""
+        if name in HEDGES:
+            return name
+        found = re.fullmatch(r"(\w+)\(([0-9.eE+-]+)(?:/([0-9.eE+-]+))?\)", name)
+        if found is None:
+            raise self.owner.error(span, "FR107", f"unknown hedge '{name}'"
+                                   f"{did_you_mean(name, known)}")
+        if found[1] != "power":
+            raise self.owner.error(span, "FR107", f"unknown hedge '{found[1]}(...)': the "
+                                   "hedge with a number is power(p), e.g. power(3), power(1/3)")
+        try:
+            exponent = Fraction(found[2]) / Fraction(found[3] or 1)
+            return power_hedge(exponent)
+        except (ValueError, ZeroDivisionError):
+            raise self.owner.error(span, "FR107", f"{name}: a power hedge needs an exponent "
+                                   "above 0, such as power(3) or power(1/3)") from None
 
     def _unknown_input(self, p: m.Proposition) -> None:
         if p.variable in self.owner.outputs:
@@ -140,10 +159,7 @@ class RuleStatements:
 
     def consequent(self, c: t.ConsequentDecl, constants: Mapping[str, float]) -> m.Assignment:
         output = self.output(c.output)
-        for hedge in c.hedges:
-            if hedge.name not in HEDGES:
-                raise self.owner.error(hedge.span, "FR107", f"unknown hedge '{hedge.name}'"
-                                       f"{did_you_mean(hedge.name, HEDGES)}")
+        hedges = tuple(self.hedge(h.name, h.span, [*HEDGES]) for h in c.hedges)
         if c.term is not None:
             term = output.term(c.term.name)
             if term is None and c.term.name in self.owner.invalid_terms:
@@ -153,7 +169,6 @@ class RuleStatements:
                 raise self.owner.error(c.term.span, "FR101", f"unknown term '{c.term.name}' "
                                        f"of output '{output.name}'"
                                        f"{did_you_mean(c.term.name, names)}")
-            hedges = tuple(h.name for h in c.hedges)
             if output.mamdani or term.family in INVERSES:  # a fuzzy set, or Tsukamoto's
                 return m.Assignment(output.name, None, None, c.term.name, c.span, hedges)
             if term.family != "singleton":

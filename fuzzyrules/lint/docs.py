@@ -39,8 +39,8 @@ LOAD_FIXES = {
     "FR104": "Assign a declared output, or declare it with `output`.",
     "FR105": "Declare the set with `terms NAME on [low, high]:`, or fix the name.",
     "FR106": "Use one of the library's membership families; the message suggests the closest.",
-    "FR107": "Use one of the library's hedges (very, somewhat, not, ...); the message suggests "
-             "the closest.",
+    "FR107": "Use one of the library's hedges (very, somewhat, not, ..., or power(p) with p "
+             "above 0); the message suggests the closest.",
     "FR108": "Use one of the choices the message lists.",
     "FR109": "Use one of the expression language's functions (sqrt, exp, min, max, ...); the "
              "message suggests the closest.",

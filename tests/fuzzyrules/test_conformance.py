@@ -17,12 +17,6 @@ from fuzzyrules.formats import ExportError
 ROOT = Path(__file__).parent / "conformance"
 SUGENO = sorted(p for p in (ROOT / "fuzzylite" / "takagi-sugeno").rglob("*")
                 if p.suffix in (".fll", ".fcl", ".fis"))
-# what this library does not read yet, with the reason it gives
-GAPS = {
-    "sugeno_tip_calculator.fis": "is an Octave fuzzy-logic-toolkit hedge that raises the "
-                                 "membership degree to the power 3",
-}
-LOADED = [p for p in SUGENO if p.name not in GAPS]
 # pyfuzzylite's Mamdani, Tsukamoto and hybrid examples, each with FuzzyLite's dataset
 FUZZY = sorted((ROOT / "pyfuzzylite").rglob("*.fll"))
 # chained systems: a rule tests an output FuzzyLite has just defuzzified
@@ -33,7 +27,7 @@ FUZZY_LOADED = [p for p in FUZZY if p.name not in CHAINED]
 EXPORTS = sorted(p for d in ("mamdani", "tsukamoto", "hybrid")
                  for p in (ROOT / "fuzzylite" / d).rglob("*") if p.suffix in (".fll", ".fcl",
                                                                          ".fis"))
-DATASETS = [*LOADED, *FUZZY_LOADED]
+DATASETS = [*SUGENO, *FUZZY_LOADED]
 
 
 def dataset(path: Path) -> tuple[list[str], np.ndarray]:
@@ -69,7 +63,7 @@ def evaluate(rb: fuzzyrules.RuleBase, names: list[str], data: np.ndarray
 
 
 def test_the_set_is_complete() -> None:
-    assert len(SUGENO) == 63 and len(LOADED) == 62  # 21 systems in three formats
+    assert len(SUGENO) == 63  # 21 systems in three formats, every one read
 
 
 @pytest.mark.parametrize("path", DATASETS, ids=lambda p: f"{p.parent.name}/{p.name}")
@@ -105,8 +99,10 @@ def survives(path: Path) -> None:
         try:
             text = formats.dumps(rb, extension)
         except ExportError as exc:
-            # what a format cannot say, by name (FLL: names other than FuzzyLite's)
-            assert extension in (".fcl", ".fis") or "cannot hold the name" in str(exc), exc
+            # what a format cannot say, by name (FLL: names other than FuzzyLite's, Octave's
+            # power hedges)
+            assert extension in (".fcl", ".fis") or "cannot hold the name" in str(exc) or \
+                "has no power hedge" in str(exc), exc
             continue
         back = formats.FORMATS[extension].loads(text, path=f"back{extension}")
         assert [v.name for v in (*back.inputs, *back.outputs)] == names
@@ -115,13 +111,6 @@ def survives(path: Path) -> None:
             keep = np.isfinite(first[output]) if extension == ".fis" else slice(None)
             np.testing.assert_allclose(again[output][keep], first[output][keep], rtol=1e-9,
                                        atol=1e-9, equal_nan=True, err_msg=extension)
-
-
-@pytest.mark.parametrize("name", sorted(GAPS))
-def test_what_is_not_read_yet_says_what_it_is(name: str) -> None:
-    path = next(p for p in SUGENO if p.name == name)
-    with pytest.raises(RuleBaseError, match=GAPS[name].replace("(", r"\(").replace(")", r"\)")):
-        fuzzyrules.load(path)
 
 
 def test_the_fuzzy_set_is_complete() -> None:

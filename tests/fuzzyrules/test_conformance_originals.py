@@ -32,17 +32,14 @@ OCTAVE_CANNOT_READ = {
     "slcp1.fis": "MF lines numbered out of order", "sltbu.fis": "Range=[-pi/4 pi/4]",
 }
 REFUSED = {
-    "sugeno_tip_calculator.fis": "MF index 1.30 is an Octave fuzzy-logic-toolkit hedge that "
-                                 "raises the membership degree to the power 3",
     "tsukamoto.fis": "output MF 'a1' is a rampmf: a Sugeno output takes constant or linear",
 }
 
 
 def test_the_set_is_complete() -> None:
     names = {p.name for p in SUGENO}
-    assert len(SUGENO) == 21 and len(WITH_REFERENCE) == 11
-    assert names == {p.name for p in WITH_REFERENCE} | set(OCTAVE_CANNOT_READ) | \
-        (set(REFUSED) - {"tsukamoto.fis"})
+    assert len(SUGENO) == 21 and len(WITH_REFERENCE) == 12
+    assert names == {p.name for p in WITH_REFERENCE} | set(OCTAVE_CANNOT_READ)
 
 
 @pytest.mark.parametrize("path", [*WITH_REFERENCE, *MAMDANI_WITH_REFERENCE], ids=lambda p: p.name)
@@ -75,8 +72,6 @@ def test_what_is_not_read_says_what_it_is(name: str) -> None:
 # (fis_reader: FuzzyLite's rectmf, cosinemf, spikemf, discretemf), its count does not
 MAMDANI_REFUSED = {
     "AllTerms.fis": "NumMFs=16, but [Output1] has 20 MF lines",
-    "investment_portfolio.fis": "MF index -2.3 is an Octave fuzzy-logic-toolkit hedge that "
-                                "raises the membership degree to the power 3",
 }
 
 
@@ -96,7 +91,7 @@ def test_every_mamdani_original_octave_reads_has_a_reference() -> None:
     # Octave 0.4.6 cannot read FuzzyLite's SimpleDimmer.fis (its Enabled=1 lines)
     assert {p.name for p in MAMDANI} - {p.name for p in MAMDANI_WITH_REFERENCE} == \
         {"SimpleDimmer.fis", *MAMDANI_REFUSED}
-    assert len(MAMDANI_WITH_REFERENCE) == 8
+    assert len(MAMDANI_WITH_REFERENCE) == 9
 
 
 def test_fuzzylites_own_approximation_fis_reproduces_its_dataset() -> None:

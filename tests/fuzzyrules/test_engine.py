@@ -11,7 +11,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import fuzzyrules
-from fuzzyrules import InputError
+from fuzzyrules import InputError, formats
 from fuzzyrules.engine.strengths import GeneralLayer
 from tests.conftest import RULEBASES
 
@@ -249,6 +249,28 @@ def test_hedged_consequents_modify_the_rule_s_activation_for_that_output() -> No
                "if x is low then p is small\nif x is high then p is very large\n")
     w_low, w_high = 0.6, 0.4 ** 2
     assert e.evaluate(x=4.0)["p"] == pytest.approx((w_low * 10 + w_high * 90) / (w_low + w_high))
+
+
+def test_a_power_hedge_raises_a_degree_or_an_activation_to_its_exponent() -> None:
+    # Octave's hedged MF index .30: a condition's degree cubed, a conclusion's activation to
+    # 1/3; power(1.5) is written power(3/2), the same exponent
+    text = (FEATURES + "output p : weighted_average, terms levels\n"
+            "if x is power(3) low then p is power(1/3) small\n"
+            "if x is not power(1.5) high then p is large\n")
+    rb = fuzzyrules.loads(text, path="t.rules")
+    assert rb.rules[1].antecedent.hedges == ("not", "power(3/2)")  # type: ignore[union-attr]
+    x = np.array([2.0, 4.0, 7.0])
+    low, high = (10 - x) / 10, x / 10
+    w_small, w_large = (low**3) ** (1 / 3), 1 - high**1.5
+    want = (w_small * 10 + w_large * 90) / (w_small + w_large)
+    np.testing.assert_allclose(rb.compile().evaluate(x=x)["p"], want, rtol=1e-12)
+    # without the hedged conclusion the compiled backend takes it too, with the same numbers
+    plain = fuzzyrules.loads(text.replace("power(1/3) small", "small"), path="t.rules")
+    w_small = low**3
+    want = (w_small * 10 + w_large * 90) / (w_small + w_large)
+    for backend in ("numpy", "numba"):
+        np.testing.assert_allclose(plain.compile(backend).evaluate(x=x)["p"], want, rtol=1e-12)
+    assert "if x is not power(3/2) high then p is large" in formats.dumps(rb, ".rules")
 
 
 def test_aggregate_combines_rules_that_share_a_consequent() -> None:

@@ -58,6 +58,12 @@ CASES = [
      "2:12: FR106 unknown membership family 'gausian' (did you mean 'gaussian'?)"),
     (BASE + "rule 1: if obstacle is vrey big then reward = 1\n",
      "6:24: FR107 unknown hedge 'vrey' (did you mean 'very'?)"),
+    (BASE + "rule 1: if obstacle is power(0) big then reward = 1\n",
+     "6:24: FR107 power(0): a power hedge needs an exponent above 0, such as power(3) or "
+     "power(1/3)"),
+    (BASE + "rule 1: if obstacle is root(3) big then reward = 1\n",
+     "6:24: FR107 unknown hedge 'root(...)': the hedge with a number is power(p), e.g. "
+     "power(3), power(1/3)"),
     ("output y : weighted_avg\n", "1:12: FR108 unknown defuzzifier 'weighted_avg' (did you mean "
                                   "'weighted_average'?); expected 'weighted_average', "
                                   "'weighted_sum', 'centroid', 'bisector', "

@@ -18,11 +18,11 @@ from fuzzyrules import formats
 from fuzzyrules.formats import ExportError
 from tests.conftest import RULEBASES
 from tests.fuzzyrules import foreign_tools as tools
-from tests.fuzzyrules.test_conformance import LOADED, dataset
+from tests.fuzzyrules.test_conformance import SUGENO, dataset
 
 ROOT = Path(__file__).parent / "conformance"
 ORIGINALS = sorted((ROOT / "original" / "takagi-sugeno").rglob("*.fld"))
-SYSTEMS = [*LOADED, *(p.with_suffix(".fis") for p in ORIGINALS),
+SYSTEMS = [*SUGENO, *(p.with_suffix(".fis") for p in ORIGINALS),
            *sorted(RULEBASES.glob("*.rules"))]
 pytestmark = pytest.mark.foreign
 THRESHOLD = 1e-6  # FuzzyLite C++ skips a rule whose activation is not above it (Op::isGt)
@@ -82,7 +82,10 @@ def compare_with_fuzzylite_cpp(rb: fuzzyrules.RuleBase, rows: np.ndarray, kind: 
     values were compared."""
     text = export(rb, f".{kind}")
     if kind == "fcl" and "LOCK : RANGE;\nEND_FUZZIFY" in text:
-        # FuzzyLite C++'s FclImporter knows no LOCK in FUZZIFY (6.0 and its current source)
+        # an input clipped with a term no point list ending on its range says exactly
+        # (gaussian, power): no standard FCL construct carries the clipping with the same
+        # numbers (docs/interop.md), and FuzzyLite C++'s FclImporter knows no LOCK in
+        # FUZZIFY (6.0 and its current source)
         with pytest.raises(AssertionError, match="unexpected token <LOCK>LOCK : RANGE"):
             tools.fuzzylite(text, kind, rows, len(rb.outputs))
         return 0

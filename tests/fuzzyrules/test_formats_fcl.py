@@ -11,6 +11,7 @@ import pytest
 import fuzzyrules
 from fuzzyrules import RuleBaseError
 from fuzzyrules.formats import ExportError, fcl
+from tests.conftest import RULEBASES
 
 STANDARD = """FUNCTION_BLOCK tipper  (* ACCU in the RULEBLOCK, as the standard has it *)
 
@@ -174,6 +175,22 @@ def test_a_clipped_input_is_written_as_points_ending_on_its_range() -> None:
     edge = fuzzyrules.loads("input x on [0, 10]:\n  a = triangle(2, 2, 5)\n"
                             "output y : weighted_average, default 0\nif x is a then y = 2")
     assert "LOCK : RANGE;" in fcl.dumps(edge)
+
+
+def test_only_terms_no_point_list_says_keep_lock_range_in_the_shipped_rule_bases() -> None:
+    # IEC 61131-7 has point lists and singletons only: a clipped gaussian or x^21 is written
+    # with FuzzyLite's term and LOCK : RANGE, never sampled into points (docs/interop.md)
+    locked = {p.name for p in sorted(RULEBASES.glob("*.rules"))
+              if "LOCK : RANGE;\nEND_FUZZIFY" in fcl.dumps(fuzzyrules.load(p))}
+    assert locked == {"heading.rules", "reward.rules", "reward-stalled.rules"}
+    gaussian = fuzzyrules.loads("input x on [0, 1]:\n  a = gaussian(0.5, 0.1)\n"
+                                "output y : weighted_average, default 0\nif x is a then y = 2")
+    assert "TERM a := Gaussian 0.5 0.1;\n    RANGE := (0 .. 1);\n    LOCK : RANGE;" in \
+        fcl.dumps(gaussian)
+    with pytest.raises(ExportError) as info:
+        fcl.dumps(gaussian, extensions=False)
+    assert str(info.value) == ("term 'a' of input 'x' (gaussian) is not standard FCL "
+                               "(IEC 61131-7); allow the extensions to write it")
 
 
 def test_a_formula_consequent_is_written_as_fuzzylites_function() -> None:

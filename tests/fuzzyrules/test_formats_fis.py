@@ -95,7 +95,7 @@ def test_a_default_is_written_as_the_middle_of_the_range() -> None:
 @pytest.mark.parametrize(("rules", "message"), [
     ("if x is a and (x is b or x is a) then y = 1",
      "rule at line 7: MATLAB rules AND or OR one term per input, each possibly NOT"),
-    ("if x is very a then y = 1", "MATLAB rules AND or OR one term per input"),
+    ("if x is seldom a then y = 1", "rule at line 7: .fis has no hedge 'seldom'"),
     ("if x is a then y = x * x", ".fis cannot hold the name 'x': a FuzzyLite formula reads "
                                  "it as one of its own words"),
     ("if x is a then y is high", "not the rule"),
@@ -262,19 +262,73 @@ def test_octaves_hedged_indices_are_read_as_the_hedges_they_are() -> None:
     one, two = np.exp(-2), np.sqrt(1 - 0.5**4)
     assert rb.compile().evaluate(service=1.5, food=2)["tip"] == pytest.approx(
         (one * 5 + two * 25) / (one + two))
+    # written back as Octave's indices, which read back as the same hedges
+    assert "1.20 0, 1.05 (1) : 1\n0 -1.40, 2.20 (1) : 1" in fis.dumps(rb)
+    assert fis.loads(fis.dumps(rb)).rules == rb.rules
 
 
-@pytest.mark.parametrize(("rule", "message"), [
-    ("1.30 0, 1 (1) : 1", "t.fis:38:1: FR202 MF index 1.30 is an Octave fuzzy-logic-toolkit "
-     "hedge that raises the membership degree to the power 3, which no hedge here does"),
-    ("1 0, 1.30 (1) : 1", "t.fis:38:6: FR202 MF index 1.30 is an Octave fuzzy-logic-toolkit "
-     "hedge that raises the activation to the power 0.333333, which no hedge here does"),
-])
-def test_an_octave_hedge_no_hedge_here_matches_is_refused(rule: str, message: str) -> None:
-    text = HEDGED.replace("1.20 0, 1.05 (1) : 1", rule)
+def test_octaves_cube_is_a_power_hedge_on_an_input_and_its_root_on_an_output() -> None:
+    # .30 is hedge 3: an input's degree cubed (evalmf_private.m: y .^ hedge), an output's
+    # activation to 1/3 (eval_rules_sugeno.m: height ^ (1 / hedge)); -2.30 is 1 - rancid^3
+    rb = fis.loads(HEDGED.replace("1.20 0, 1.05 (1) : 1\n0 -1.40, 3.20 (1) : 1",
+                                  "1.30 0, 1.30 (1) : 1\n0 -1.30, 3 (1) : 1"))
+    first, second = rb.rules
+    assert first.antecedent.hedges == ("power(3)",)
+    assert first.consequents[0].hedges == ("power(1/3)",)
+    assert second.antecedent.hedges == ("not", "power(3)")
+    # at service 1.5 poor is exp(-0.5): rule 1 is (exp(-0.5)^3)^(1/3) = exp(-0.5) for cheap;
+    # at food 2 rancid is 0.5: rule 2 is 1 - 0.5^3 = 0.875 for generous
+    one, two = np.exp(-0.5), 0.875
+    assert rb.compile().evaluate(service=1.5, food=2)["tip"] == pytest.approx(
+        (one * 5 + two * 25) / (one + two))
+    # written back as the same indices, and read back as the same hedges
+    text = fis.dumps(rb)
+    assert "1.30 0, 1.30 (1) : 1\n0 -1.30, 2 (1) : 1" in text  # the MFs rules use
+    assert fis.loads(text).rules == rb.rules
+
+
+def test_fuzzylites_own_fis_reads_hedged_indices_as_fuzzylites_hedges() -> None:
+    # FuzzyLite's FisImporter: .3 is its extremely (a contrast, not a cube), and a hedge on a
+    # conclusion hedges the activation in place, so it carries to the conclusions after it
+    text = "#Code automatically generated with fuzzylite 6.0.\n\n" + SAMPLE.replace(
+        "NumOutputs=1", "NumOutputs=2").replace("NumRules=3", "NumRules=1").replace(
+        "[Rules]\n1 1, 1 (1) : 2\n2 0, 2 (1) : 1\n3 -1, 3 (0.5) : 1\n",
+        "[Output2]\nName='bonus'\nRange=[0 30]\nNumMFs=1\nMF1='some':'constant',[10]\n\n"
+        "[Rules]\n1.30 0, 1.20 1 (1) : 1\n")
+    rule = fis.loads(text).rules[0]
+    assert rule.antecedent.hedges == ("extremely",)
+    assert [a.hedges for a in rule.consequents] == [("very",), ("very",)]
+    with pytest.raises(RuleBaseError) as info:
+        fis.loads(text.replace("1.30 0, 1.20 1", "1.15 0, 1 1"), path="t.fis")
+    assert str(info.value).splitlines()[0].startswith(
+        "t.fis:46:1: FR202 MF index 1.15 is not one of FuzzyLite's hedged indices")
+
+
+def test_an_octave_hedge_on_a_mamdani_output_is_refused() -> None:
+    # Octave's eval_rules_mamdani.m hedges the output MF itself, which no hedge here does
+    text = EINSTEIN.replace("[Rules]\n1, 1 (1) : 1", "[Rules]\n1, 1.20 (1) : 1")
+    assert text != EINSTEIN
     with pytest.raises(RuleBaseError) as info:
         fis.loads(text, path="t.fis")
-    assert str(info.value).splitlines()[0].startswith(message)
+    assert "FR202 MF index 1.20 is an Octave fuzzy-logic-toolkit hedge on a Mamdani output" \
+        in str(info.value).splitlines()[0]
+
+
+@pytest.mark.parametrize(("hedges", "message"), [
+    ("power(1/3) poor then tip is cheap", "rule 1: .fis cannot raise an input's degree to the "
+     "power 1/3 (its hedged MF indices k.01 to k.99 raise it to 0.1 ... 9.9)"),
+    ("poor then tip is power(3) cheap", "rule 1: .fis cannot raise the activation of an "
+     "output to the power 3"),
+    ("extremely poor then tip is cheap", "rule 1: .fis has no hedge 'extremely'"),
+])
+def test_a_hedge_no_hedged_index_says_is_refused(hedges: str, message: str) -> None:
+    rb = fuzzyrules.loads("terms tips on [0, 30]:\n    cheap = singleton(5)\n"
+                          "input service on [0, 10]:\n    poor = ramp(10, 0)\n"
+                          "output tip on [0, 30]: weighted_average, terms tips\n"
+                          f"rule 1: if service is {hedges}\n")
+    with pytest.raises(ExportError) as info:
+        fis.dumps(rb)
+    assert str(info.value).startswith(message)
 
 
 EINSTEIN = """[System]

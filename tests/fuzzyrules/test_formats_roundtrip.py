@@ -5,6 +5,7 @@ MATLAB can say)."""
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable
 from importlib.abc import Traversable
 from pathlib import Path
 
@@ -149,3 +150,32 @@ def test_rule_blocks_survive_fll_and_fcl_and_matlab_refuses_them() -> None:
         assert_same(rb, back, points)
     with pytest.raises(ExportError, match="one AND and one OR method per system"):
         fis.dumps(rb)
+
+
+POWERED = ("terms tips on [0, 30]:\n    cheap = singleton(5)\n    rich = singleton(25)\n"
+           "input service on [0, 10]:\n    poor = ramp(10, 0)\n"
+           "output tip on [0, 30]: weighted_average, terms tips\n"
+           "rule 1: if service is power(3) poor then tip is power(1/3) cheap\n"
+           "rule 2: if service is not poor then tip is rich\n")
+
+
+@pytest.mark.parametrize(("write", "target"), [(fll.dumps, "FLL"), (fcl.dumps, "FCL")])
+def test_fuzzylites_formats_refuse_a_power_hedge_naming_it(
+        write: Callable[[fuzzyrules.RuleBase], str], target: str) -> None:
+    # FuzzyLite's hedges are its words: its `extremely` is a contrast, not a cube
+    with pytest.raises(ExportError) as info:
+        write(fuzzyrules.loads(POWERED))
+    assert str(info.value) == (f"rule 1: {target} has no power hedge 'power(3)' (FuzzyLite's "
+                               "hedges are not, very, somewhat, extremely, seldom, any); "
+                               "write it to .rules or .fis")
+
+
+def test_a_power_hedge_survives_rules_and_fis() -> None:
+    rb = fuzzyrules.loads(POWERED)
+    service = np.linspace(0, 10, 41)
+    first = rb.compile().evaluate(service=service)["tip"]
+    for extension in (".rules", ".fis"):
+        back = formats.FORMATS[extension].loads(formats.dumps(rb, extension))
+        assert [r.antecedent for r in back.rules] == [r.antecedent for r in rb.rules]
+        np.testing.assert_allclose(back.compile().evaluate(service=service)["tip"], first,
+                                   rtol=1e-12, err_msg=extension)

@@ -27,6 +27,7 @@ import numpy as np
 
 import fuzzyrules
 from fuzzyrules import RuleBaseError
+from fuzzyrules.formats.fis_arithmetic import evaluate
 from tests.fuzzyrules.foreign_tools import missing_octave, octave_evalfis
 
 ORIGINALS = Path(__file__).resolve().parents[1] / "conformance" / "original"
@@ -54,7 +55,7 @@ def _open_shoulders(text: str) -> str:
     for line in text.splitlines():
         bounds = re.match(r"\s*Range\s*=\s*\[\s*(\S+)\s+(\S+)\s*\]", line)
         if bounds:
-            low, high = float(bounds.group(1)), float(bounds.group(2))
+            low, high = evaluate(bounds.group(1)), evaluate(bounds.group(2))  # -pi/4
         found = re.search(r"'trapmf'\s*,\s*\[([^\]]*)\]", line)
         if found and len(found.group(1).split()) == 4:
             a, b, c, d = (float(v) for v in found.group(1).split())
