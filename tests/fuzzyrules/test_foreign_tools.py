@@ -146,16 +146,32 @@ def test_pyfuzzylite_reads_our_fll_export_with_the_same_numbers(path: Path) -> N
 
 
 @cache
-def octave_results() -> dict[Path, np.ndarray | str]:
-    """Octave's evalfis on our .fis export of every system that has one, in one process."""
+def octave_results() -> dict[Path, tuple[np.ndarray | str, np.ndarray]]:
+    """Octave's evalfis on our .fis export of every system that has one, in one process,
+    with the rows it was given. Octave 0.4.6's evalfis stops with an error ("out of bound
+    0") at a row where no rule fires, so it gets only the rows where some rule does."""
     jobs = {}
     for path in SYSTEMS:
-        rb, rows = case(path)
-        try:
-            jobs[path] = (formats.dumps(rb, ".fis"), rows)
-        except ExportError:
+        try:  # a system case() skips (input arrays) must not skip every other one
+            rb, rows = case(path)
+            text = formats.dumps(rb, ".fis")
+        except (ExportError, pytest.skip.Exception):
             continue
-    return dict(zip(jobs, tools.octave_evalfis(list(jobs.values())), strict=True))
+        some = activations(rb, rows).sum(axis=(0, 1)) > 0
+        jobs[path] = (text, rows[some], some)
+    results = tools.octave_evalfis([(text, rows) for text, rows, _ in jobs.values()])
+    return {path: (result, some)
+            for (path, (*_, some)), result in zip(jobs.items(), results, strict=True)}
+
+
+# what MATLAB reads and Octave 0.4.6 refuses (docs/interop.md): Octave's message -> the MF
+# of our .fis it refuses
+OCTAVE_REFUSES = {
+    "gbellmf's second argument must be a parameter vector": "'gbellmf'",  # a non-integer b
+    "unable to find function for @linsmf": "'linsmf'",  # our ramp; Octave has no linsmf
+    "unable to find function for @linzmf": "'linzmf'",
+    "number of MFs for output": "'function'",  # FuzzyLite's formula MF, which only it reads
+}
 
 
 needs_octave = pytest.mark.skipif(tools.missing_octave() is not None,
@@ -166,13 +182,18 @@ needs_octave = pytest.mark.skipif(tools.missing_octave() is not None,
 @pytest.mark.parametrize("path", SYSTEMS, ids=_id)
 def test_octave_evalfis_reads_our_fis_export_with_the_same_numbers(path: Path) -> None:
     rb, rows = case(path)
-    export(rb, ".fis")
-    theirs = octave_results()[path]
-    assert not isinstance(theirs, str), f"Octave refused our .fis: {theirs}"
+    text = export(rb, ".fis")
+    theirs, some = octave_results()[path]
+    if isinstance(theirs, str):
+        # only for an MF MATLAB reads and Octave does not, which our file then has
+        known = [mf for message, mf in OCTAVE_REFUSES.items() if message in theirs]
+        assert known and known[0] in text, f"Octave refused our .fis: {theirs}"
+        return
+    rows = rows[some]
     mine, fired = ours(rb, rows), activations(rb, rows).sum(axis=1) > 0
     for j, output in enumerate(rb.outputs):
-        # no rule fired: Octave divides 0 by 0 (NaN), MATLAB and this reader give the middle
-        # of the range; that is the only place Octave may give NaN
+        # no rule of an output fired: Octave divides 0 by 0 (NaN), MATLAB and this reader
+        # give the middle of the range; that is the only place Octave may give NaN
         assert not np.isnan(theirs[fired[j], j]).any(), output.name
         assert_agree(mine[:, j], theirs[:, j], fired[j], output.name)
 

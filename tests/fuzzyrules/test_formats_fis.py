@@ -96,6 +96,12 @@ def test_a_default_is_written_as_the_middle_of_the_range() -> None:
     ("if x is a and (x is b or x is a) then y = 1",
      "rule at line 7: MATLAB rules AND or OR one term per input, each possibly NOT"),
     ("if x is seldom a then y = 1", "rule at line 7: .fis has no hedge 'seldom'"),
+    # Octave's hedged indices k.01 to k.99: an input's degree to 0.1 ... 9.9, an output's
+    # activation to 1 / 0.1 ... 1 / 9.9
+    ("if x is power(1/3) a then y = 1", "rule at line 7: .fis cannot raise an input's degree "
+     "to the power 1/3 (its hedged MF indices k.01 to k.99 raise it to 0.1 ... 9.9)"),
+    ("if x is a then y is power(3) high", "rule at line 7: .fis cannot raise the activation "
+     "of an output to the power 3"),
     ("if x is a then y = x * x", ".fis cannot hold the name 'x': a FuzzyLite formula reads "
                                  "it as one of its own words"),
     ("if x is a then y is high", "not the rule"),
@@ -312,23 +318,6 @@ def test_an_octave_hedge_on_a_mamdani_output_is_refused() -> None:
         fis.loads(text, path="t.fis")
     assert "FR202 MF index 1.20 is an Octave fuzzy-logic-toolkit hedge on a Mamdani output" \
         in str(info.value).splitlines()[0]
-
-
-@pytest.mark.parametrize(("hedges", "message"), [
-    ("power(1/3) poor then tip is cheap", "rule 1: .fis cannot raise an input's degree to the "
-     "power 1/3 (its hedged MF indices k.01 to k.99 raise it to 0.1 ... 9.9)"),
-    ("poor then tip is power(3) cheap", "rule 1: .fis cannot raise the activation of an "
-     "output to the power 3"),
-    ("extremely poor then tip is cheap", "rule 1: .fis has no hedge 'extremely'"),
-])
-def test_a_hedge_no_hedged_index_says_is_refused(hedges: str, message: str) -> None:
-    rb = fuzzyrules.loads("terms tips on [0, 30]:\n    cheap = singleton(5)\n"
-                          "input service on [0, 10]:\n    poor = ramp(10, 0)\n"
-                          "output tip on [0, 30]: weighted_average, terms tips\n"
-                          f"rule 1: if service is {hedges}\n")
-    with pytest.raises(ExportError) as info:
-        fis.dumps(rb)
-    assert str(info.value).startswith(message)
 
 
 EINSTEIN = """[System]
