@@ -30,6 +30,7 @@ from typing import Literal
 
 from .. import model as m
 from ..engine.operators import power_hedge
+from ..engine.tsukamoto import INVERSES
 from ..errors import Span
 from ..language.arithmetic import did_you_mean
 from ..rule_base import RuleBase
@@ -312,8 +313,13 @@ class _Import:
             elif kind == "function":
                 consequents.append(self.function(name, token, span))
             else:
+                monotonic = MF_TYPES.get(kind, ("",))[0] in INVERSES
                 raise self.reader.fail(token, "FR202", f"output MF '{label}' is a {kind}: "
-                                       "a Sugeno output takes constant or linear MFs")
+                                       "a Sugeno output takes constant or linear MFs ("
+                                       + ("monotonic MFs make a Tsukamoto output, which "
+                                          "FuzzyLite writes as Type='tsukamoto'" if monotonic
+                                          else "fuzzy sets make a Mamdani output: "
+                                          "Type='mamdani'") + ")")
         middle = 0.5 * (universe.low + universe.high) if universe is not None else \
             _numbers(self.reader, s.get(self.reader, "Range"))[0]
         if self.fuzzylite():

@@ -32,7 +32,10 @@ OCTAVE_CANNOT_READ = {
     "slcp1.fis": "MF lines numbered out of order", "sltbu.fis": "Range=[-pi/4 pi/4]",
 }
 REFUSED = {
-    "tsukamoto.fis": "output MF 'a1' is a rampmf: a Sugeno output takes constant or linear",
+    # FuzzyLite 4's Tsukamoto example, written as Type='sugeno'; the refusal names its kind
+    "tsukamoto.fis": "output MF 'a1' is a rampmf: a Sugeno output takes constant or linear MFs "
+                     "(monotonic MFs make a Tsukamoto output, which FuzzyLite writes as "
+                     "Type='tsukamoto')",
 }
 
 

@@ -481,3 +481,17 @@ def test_fuzzylites_default_and_lock_lines_are_read() -> None:
     np.testing.assert_allclose(again["z"], out["z"])
     with pytest.raises(RuleBaseError, match="expected LockPrevious=0 or 1, found 2"):
         fis.loads(text.replace("LockPrevious=1", "LockPrevious=2"))
+
+
+@pytest.mark.parametrize(("mf", "kind"), [
+    ("'trimf',[0 5 10]", "fuzzy sets make a Mamdani output: Type='mamdani'"),
+    ("'sigmf',[2 5]", "monotonic MFs make a Tsukamoto output, which FuzzyLite writes as "
+                      "Type='tsukamoto'"),
+])
+def test_a_fuzzy_set_in_a_sugeno_output_is_refused_naming_its_kind(mf: str, kind: str) -> None:
+    text = SAMPLE.replace("MF1='cheap':'constant',[5]", f"MF1='cheap':{mf}")
+    with pytest.raises(RuleBaseError) as info:
+        fis.loads(text, path="t.fis")
+    assert str(info.value).splitlines()[0] == (
+        f"t.fis:33:5: FR202 output MF 'cheap' is a {mf.split(',')[0][1:-1]}: a Sugeno output "
+        f"takes constant or linear MFs ({kind})")
