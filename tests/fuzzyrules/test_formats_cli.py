@@ -9,8 +9,9 @@ from pathlib import Path
 import pytest
 
 import fuzzyrules
+from fuzzyrules import formats
 from fuzzyrules.cli import main
-from fuzzyrules.formats import ExportError
+from fuzzyrules.formats import ExportError, fcl
 from tests.conftest import RULEBASES
 from tests.fuzzyrules.test_formats_fll import EXAMPLES
 
@@ -35,6 +36,20 @@ def test_convert_to_stdout_with_to() -> None:
         code, out, _ = run("convert", str(path), "-", "--to", "rules")
     assert code == 0 and out.startswith("system sugeno1\n")
     assert "input `input` on [-5, 5], outside allow:" in out  # MATLAB's name, quoted
+
+
+def test_convert_writes_what_the_foreign_tools_are_run_on() -> None:
+    # test_foreign_tools.py runs FuzzyLite, pyfuzzylite, Octave and jFuzzyLogic on
+    # formats.dumps (FCL: also extensions=False): convert writes exactly that text
+    source = RULEBASES / "reward.rules"
+    rb = fuzzyrules.load(source)
+    for to, want in (("fll", formats.dumps(rb, ".fll")), ("fcl", formats.dumps(rb, ".fcl")),
+                     ("fis", formats.dumps(rb, ".fis"))):
+        assert run("convert", str(source), "-", "--to", to)[:2] == (0, want)
+    tipper = Path(__file__).parent / "conformance" / "jfuzzylogic" / "tipper.fcl"
+    standard = fcl.dumps(fuzzyrules.load(tipper), extensions=False)
+    assert run("convert", str(tipper), "-", "--to", "fcl", "--no-extensions")[:2] == \
+        (0, standard)
 
 
 def test_what_a_format_cannot_say_exits_1(tmp_path: Path) -> None:
