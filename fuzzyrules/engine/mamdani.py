@@ -24,7 +24,7 @@ import numpy as np
 from .. import model as m
 from .defuzzifiers import DEFUZZIFIERS, Defuzzify, PointDefuzzify, grid, point_defuzzifier
 from .membership import FAMILIES, FloatArray
-from .operators import CONJUNCTIONS, DISJUNCTIONS, HEDGES, NormFn
+from .operators import CONJUNCTIONS, DISJUNCTIONS, NormFn, hedge
 
 if TYPE_CHECKING:
     from ..rule_base import RuleBase
@@ -78,8 +78,8 @@ class MamdaniOutput:
         strengths: list[float] = []
         for c in self.conclusions:
             w: Any = degrees[c.rule] * c.weight  # a hedge gives a numpy scalar
-            for hedge in reversed(c.hedges):
-                w = HEDGES[hedge].apply(w)
+            for name in reversed(c.hedges):
+                w = hedge(name).apply(w)
             strengths.append(float(w))
         with contextlib.nullcontext() if self.quiet else \
                 np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -102,8 +102,8 @@ class MamdaniOutput:
         found = np.empty((len(self.conclusions), degrees.shape[1]))
         for k, c in enumerate(self.conclusions):
             w = degrees[c.rule] * c.weight
-            for hedge in reversed(c.hedges):
-                w = HEDGES[hedge].apply(w)
+            for name in reversed(c.hedges):
+                w = hedge(name).apply(w)
             found[k] = w
         return found
 
