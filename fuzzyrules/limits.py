@@ -143,6 +143,25 @@ class _Scan:
         return None
 
 
+# A literal this short, without a three-digit exponent, is a finite float within the length
+# limit: what `_within_bounds` looks for to know no number can be refused.
+_LONG_NUMBER = re.compile(r"[0-9.]{39,}|[eE][+-]?[0-9]{3,}")
+
+
+def _within_bounds(text: str) -> bool:
+    """Whether no line can break a bound: each holds at most MAX_DEPTH operators and ``not``
+    (a chain is no longer than that), at most MAX_NESTING parentheses, and no long number.
+    Most files pass, and then the token-by-token scan is not needed."""
+    if "\\" in text or _LONG_NUMBER.search(text):
+        return False  # a continued line is one line over several: the full scan counts it
+    for line in text.split("\n"):
+        operators = line.count("+") + line.count("-") + line.count("*") + line.count("/") + \
+            line.count("^") + line.count("not")
+        if operators > MAX_DEPTH or line.count("(") > MAX_NESTING:
+            return False
+    return True
+
+
 def prescan(text: str, path: str) -> None:
     """Refuse, with one diagnostic, text past a bound the parser would only find slowly.
 
@@ -150,6 +169,8 @@ def prescan(text: str, path: str) -> None:
     deep in the syntax tree as it is long, so a refusal here is one the exact depth check
     after parsing would make too; mixed chains are left to that check.
     """
+    if _within_bounds(text):
+        return
     line, line_start = 1, 0
     scan = _Scan()
     for match in _TOKEN.finditer(text):

@@ -2,14 +2,15 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import gc
 import re
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
-from lark import Token, Transformer, Tree, v_args
+from lark import Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
-from lark.tree import Meta
 
 from .. import model as m
 from ..errors import Diagnostic, RuleBaseError, Span
@@ -17,6 +18,7 @@ from ..limits import MAX_DEPTH, MAX_NESTING, MAX_SOURCE_CHARS, line_breaks, pres
 from . import tree as t
 from .grammar import parser, quoted
 from .keywords import COVERAGE, statement_starts
+from .reduce import Deep, Reduced, SyntaxProblem, reduce
 
 __all__ = ["MAX_NESTING", "MAX_SOURCE_CHARS", "parse"]
 
@@ -34,13 +36,48 @@ def parse(text: str, path: str = "<string>") -> t.Document:
                                         f"the limit is {MAX_SOURCE_CHARS:,}")], text)
     prescan(text, path)
     padded = text if text.endswith("\n") else text + "\n"
+    with _no_cycle_collection():
+        result = reduce(parser(), padded, _Builder(path).build, _STATEMENTS, MAX_DEPTH)
+    if isinstance(result, SyntaxProblem):
+        _refuse_tree(padded, text, path)
+    elif isinstance(result, Deep):
+        # Only the deep statement is reparsed, where it stands: blank lines and spaces before it.
+        before = "\n" * (result.line - 1) + " " * (result.column - 1)
+        _refuse_tree(before + padded[result.start:result.end], text, path)
+        _refuse_tree(padded, text, path)
+    if not isinstance(result, Reduced):
+        raise AssertionError("the tree parser accepted what the reducing parser refused")
+    return t.Document(path, text, tuple(result.statements), tuple(_comments(text)))
+
+
+# The rules of the grammar's `_statement`: their nodes sit right under the start rule.
+_STATEMENTS = frozenset({
+    "system_decl", "const_decl", "terms_decl", "input_shared", "input_inline", "input_bare",
+    "output_decl", "output_inline", "setting", "rule_decl", "table_decl", "domain_decl",
+    "expect_decl", "expect_monotone", "expect_fires", "block_decl"})
+
+
+@contextlib.contextmanager
+def _no_cycle_collection() -> Iterator[None]:
+    """The collector paused while the nodes are made: they form no cycles, and on a large
+    file its passes over the growing tree cost a third of the parse."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
+def _refuse_tree(padded: str, text: str, path: str) -> None:
+    """Parse with lark's tree parser, which raises the diagnostic: the syntax error it meets,
+    or the first node past the depth limit."""
     try:
         parsed = parser().parse(padded)
     except UnexpectedInput as exc:
         raise RuleBaseError([_syntax_diagnostic(exc, text, path)], text) from None
     _check_depth(parsed, text, path)
-    statements = _Builder(path).transform(parsed).children
-    return t.Document(path, text, tuple(statements), tuple(_comments(text)))
 
 
 def _check_depth(parsed: Tree[Token], text: str, path: str) -> None:
@@ -198,16 +235,24 @@ def _missing_colon(exc: UnexpectedToken, text: str, path: str) -> Diagnostic | N
 # --- tree building -----------------------------------------------------------------------
 
 
-@v_args(meta=True)
-class _Builder(Transformer[Token, Any]):
-    """Builds `tree` and `model` nodes only; all meaning is checked later, in `semantics`."""
+class _Builder:
+    """Builds `tree` and `model` nodes only, one per reduction of the parser (`reduce`); all
+    meaning is checked later, in `resolve`. A method is named after its grammar rule (or the
+    rule's alias) and is given the node's span and its children."""
 
     def __init__(self, path: str) -> None:
-        super().__init__()
         self.path = path
+        self._methods: dict[str, Callable[[Span, list[Any]], Any]] = {}
 
-    def _span(self, meta: Meta) -> Span:
-        return Span(self.path, meta.line, meta.column, meta.end_line, meta.end_column)
+    def build(self, rule: str, where: tuple[int, int, int, int], c: list[Any]) -> Any:
+        """The node of one reduction; a rule with no method here makes a plain `Tree`."""
+        method = self._methods.get(rule)
+        if method is None:
+            method = getattr(self, rule, None) if not rule.startswith("_") else None
+            if method is None:
+                return Tree(rule, c)
+            self._methods[rule] = method
+        return method(Span(self.path, *where), c)
 
     def _tok(self, token: Token) -> Span:
         return Span(self.path, token.line or 1, token.column or 1,
@@ -217,141 +262,141 @@ class _Builder(Transformer[Token, Any]):
         return t.Ident(str(token), self._tok(token), token.type == "NAME" and quoted(token))
 
     # statements
-    def system_decl(self, meta: Meta, c: list[Any]) -> t.SystemDecl:
-        return t.SystemDecl(self._ident(c[0]), self._span(meta))
+    def system_decl(self, span: Span, c: list[Any]) -> t.SystemDecl:
+        return t.SystemDecl(self._ident(c[0]), span)
 
-    def const_decl(self, meta: Meta, c: list[Any]) -> t.ConstDecl:
-        return t.ConstDecl(self._ident(c[0]), c[1], self._span(meta))
+    def const_decl(self, span: Span, c: list[Any]) -> t.ConstDecl:
+        return t.ConstDecl(self._ident(c[0]), c[1], span)
 
-    def terms_decl(self, meta: Meta, c: list[Any]) -> t.TermsDecl:
-        return t.TermsDecl(self._ident(c[0]), c[1], tuple(c[2]), self._span(meta))
+    def terms_decl(self, span: Span, c: list[Any]) -> t.TermsDecl:
+        return t.TermsDecl(self._ident(c[0]), c[1], tuple(c[2]), span)
 
-    def term_defs(self, meta: Meta, c: list[Any]) -> list[t.TermDef]:
+    def term_defs(self, span: Span, c: list[Any]) -> list[t.TermDef]:
         return list(c)
 
-    def term_def(self, meta: Meta, c: list[Any]) -> t.TermDef:
+    def term_def(self, span: Span, c: list[Any]) -> t.TermDef:
         args = tuple(c[2]) if c[2] is not None else ()
-        return t.TermDef(self._ident(c[0]), self._ident(c[1]), args, self._span(meta))
+        return t.TermDef(self._ident(c[0]), self._ident(c[1]), args, span)
 
-    def family_args(self, meta: Meta, c: list[Any]) -> list[m.Expr]:
+    def family_args(self, span: Span, c: list[Any]) -> list[m.Expr]:
         return list(c)
 
-    def point(self, meta: Meta, c: list[Any]) -> m.Point:
-        return m.Point(c[0], c[1], self._span(meta))
+    def point(self, span: Span, c: list[Any]) -> m.Point:
+        return m.Point(c[0], c[1], span)
 
-    def universe(self, meta: Meta, c: list[Any]) -> t.UniverseDecl:
-        return t.UniverseDecl(c[0], c[1], self._span(meta))
+    def universe(self, span: Span, c: list[Any]) -> t.UniverseDecl:
+        return t.UniverseDecl(c[0], c[1], span)
 
-    def input_shared(self, meta: Meta, c: list[Any]) -> t.InputDecl:
+    def input_shared(self, span: Span, c: list[Any]) -> t.InputDecl:
         names, set_name, options = c
         return t.InputDecl(tuple(names), self._ident(set_name), None, tuple(options), (),
-                           self._span(meta))
+                           span)
 
-    def input_inline(self, meta: Meta, c: list[Any]) -> t.InputDecl:
+    def input_inline(self, span: Span, c: list[Any]) -> t.InputDecl:
         names, universe, options, terms = c
         return t.InputDecl(tuple(names), None, universe, tuple(options), tuple(terms),
-                           self._span(meta))
+                           span)
 
-    def input_bare(self, meta: Meta, c: list[Any]) -> t.InputDecl:
+    def input_bare(self, span: Span, c: list[Any]) -> t.InputDecl:
         names, universe, options = c
-        return t.InputDecl(tuple(names), None, universe, tuple(options), (), self._span(meta))
+        return t.InputDecl(tuple(names), None, universe, tuple(options), (), span)
 
-    def output_decl(self, meta: Meta, c: list[Any]) -> t.OutputDecl:
+    def output_decl(self, span: Span, c: list[Any]) -> t.OutputDecl:
         names, universe, defuzzifier, options = c
         return t.OutputDecl(tuple(names), universe, self._ident(defuzzifier), tuple(options),
-                            self._span(meta))
+                            span)
 
-    def output_inline(self, meta: Meta, c: list[Any]) -> t.OutputDecl:
+    def output_inline(self, span: Span, c: list[Any]) -> t.OutputDecl:
         names, universe, defuzzifier, options, terms = c
         return t.OutputDecl(tuple(names), universe, self._ident(defuzzifier), tuple(options),
-                            self._span(meta), tuple(terms))
+                            span, tuple(terms))
 
-    def names(self, meta: Meta, c: list[t.Declared]) -> list[t.Declared]:
+    def names(self, span: Span, c: list[t.Declared]) -> list[t.Declared]:
         return list(c)
 
-    def declared(self, meta: Meta, c: list[Any]) -> t.Declared:
+    def declared(self, span: Span, c: list[Any]) -> t.Declared:
         shape = tuple(x for x in c[1:] if x is not None)
-        return t.Declared(self._ident(c[0]), shape, self._span(meta))
+        return t.Declared(self._ident(c[0]), shape, span)
 
-    def options(self, meta: Meta, c: list[t.Option]) -> list[t.Option]:
+    def options(self, span: Span, c: list[t.Option]) -> list[t.Option]:
         return list(c)
 
-    def option(self, meta: Meta, c: list[Any]) -> t.Option:
-        return t.Option(self._ident(c[0]), c[1], self._span(meta))
+    def option(self, span: Span, c: list[Any]) -> t.Option:
+        return t.Option(self._ident(c[0]), c[1], span)
 
-    def setting(self, meta: Meta, c: list[Token]) -> t.SettingDecl:
-        return t.SettingDecl(self._ident(c[0]), self._ident(c[1]), self._span(meta))
+    def setting(self, span: Span, c: list[Token]) -> t.SettingDecl:
+        return t.SettingDecl(self._ident(c[0]), self._ident(c[1]), span)
 
-    def rule_decl(self, meta: Meta, c: list[Any]) -> t.RuleDecl:
+    def rule_decl(self, span: Span, c: list[Any]) -> t.RuleDecl:
         rule_id, antecedent, consequents, weight = c
-        return t.RuleDecl(rule_id, antecedent, tuple(consequents), weight, self._span(meta))
+        return t.RuleDecl(rule_id, antecedent, tuple(consequents), weight, span)
 
-    def rule_id(self, meta: Meta, c: list[Token | None]) -> t.Ident:
+    def rule_id(self, span: Span, c: list[Token | None]) -> t.Ident:
         first, *index = [tok for tok in c if tok is not None]
         name = f"{first}[{','.join(str(i) for i in index)}]" if index else str(first)
-        return t.Ident(name, self._span(meta))
+        return t.Ident(name, span)
 
-    def weight(self, meta: Meta, c: list[Any]) -> m.Expr:
+    def weight(self, span: Span, c: list[Any]) -> m.Expr:
         return c[0]  # type: ignore[no-any-return]
 
     # antecedents
-    def disjunction(self, meta: Meta, c: list[m.Antecedent]) -> m.Or:
-        return m.Or(tuple(c), self._span(meta))
+    def disjunction(self, span: Span, c: list[m.Antecedent]) -> m.Or:
+        return m.Or(tuple(c), span)
 
-    def conjunction(self, meta: Meta, c: list[m.Antecedent]) -> m.And:
-        return m.And(tuple(c), self._span(meta))
+    def conjunction(self, span: Span, c: list[m.Antecedent]) -> m.And:
+        return m.And(tuple(c), span)
 
-    def negated(self, meta: Meta, c: list[Any]) -> m.Not:
+    def negated(self, span: Span, c: list[Any]) -> m.Not:
         operand = next(x for x in c if not isinstance(x, Token))
-        return m.Not(operand, self._span(meta))
+        return m.Not(operand, span)
 
-    def proposition(self, meta: Meta, c: list[Any]) -> m.Proposition:
+    def proposition(self, span: Span, c: list[Any]) -> m.Proposition:
         ref, *modifiers, term = c
         name, indices = (ref.name, ref.indices) if isinstance(ref, m.Indexed) else (ref.name, ())
         return m.Proposition(
-            name, str(term), tuple(str(h) for h in modifiers), self._span(meta),
+            name, str(term), tuple(str(h) for h in modifiers), span,
             variable_span=ref.span, term_span=self._tok(term),
             hedge_spans=tuple(self._tok(h) for h in modifiers), indices=indices,
         )
 
-    def modifier(self, meta: Meta, c: list[Token]) -> Token:
+    def modifier(self, span: Span, c: list[Token]) -> Token:
         return c[0]
 
     # consequents
-    def consequents(self, meta: Meta, c: list[t.ConsequentDecl]) -> list[t.ConsequentDecl]:
+    def consequents(self, span: Span, c: list[t.ConsequentDecl]) -> list[t.ConsequentDecl]:
         return list(c)
 
-    def assign_expr(self, meta: Meta, c: list[Any]) -> t.ConsequentDecl:
-        return t.ConsequentDecl(self._ident(c[0]), c[1], None, self._span(meta))
+    def assign_expr(self, span: Span, c: list[Any]) -> t.ConsequentDecl:
+        return t.ConsequentDecl(self._ident(c[0]), c[1], None, span)
 
-    def assign_term(self, meta: Meta, c: list[Any]) -> t.ConsequentDecl:
+    def assign_term(self, span: Span, c: list[Any]) -> t.ConsequentDecl:
         output, *hedges, term = c
-        return t.ConsequentDecl(self._ident(output), None, self._ident(term), self._span(meta),
+        return t.ConsequentDecl(self._ident(output), None, self._ident(term), span,
                                 tuple(self._ident(h) for h in hedges))
 
-    def block_decl(self, meta: Meta, c: list[Any]) -> t.BlockDecl:
+    def block_decl(self, span: Span, c: list[Any]) -> t.BlockDecl:
         name, *settings = c
         return t.BlockDecl(self._ident(name), tuple(x for x in settings if x is not None),
-                           self._span(meta))
+                           span)
 
-    def block_setting(self, meta: Meta, c: list[Token]) -> t.SettingDecl:
-        return t.SettingDecl(self._ident(c[0]), self._ident(c[1]), self._span(meta))
+    def block_setting(self, span: Span, c: list[Token]) -> t.SettingDecl:
+        return t.SettingDecl(self._ident(c[0]), self._ident(c[1]), span)
 
     # expressions
-    def number(self, meta: Meta, c: list[Token]) -> m.Num:
-        return m.Num(float(c[0]), str(c[0]), self._span(meta))
+    def number(self, span: Span, c: list[Token]) -> m.Num:
+        return m.Num(float(c[0]), str(c[0]), span)
 
-    def name(self, meta: Meta, c: list[Token]) -> m.Name:
-        return m.Name(str(c[0]), self._span(meta))
+    def name(self, span: Span, c: list[Token]) -> m.Name:
+        return m.Name(str(c[0]), span)
 
-    def indexed(self, meta: Meta, c: list[Any]) -> m.Indexed:
-        return m.Indexed(str(c[0]), tuple(c[1:]), self._span(meta))
+    def indexed(self, span: Span, c: list[Any]) -> m.Indexed:
+        return m.Indexed(str(c[0]), tuple(c[1:]), span)
 
-    def keyword(self, meta: Meta, c: list[Any]) -> m.Keyword:
-        return m.Keyword(c[0], c[1], self._span(meta))
+    def keyword(self, span: Span, c: list[Any]) -> m.Keyword:
+        return m.Keyword(c[0], c[1], span)
 
     # tables, domains, expectations
-    def table_decl(self, meta: Meta, c: list[Any]) -> t.TableDecl:
+    def table_decl(self, span: Span, c: list[Any]) -> t.TableDecl:
         name, *rest = c
         weight = rest.pop()
         rows = rest.pop()
@@ -360,83 +405,82 @@ class _Builder(Transformer[Token, Any]):
         labels = rest.pop()
         return t.TableDecl(self._ident(name), tuple(self._ident(i) for i in rest), labels,
                            antecedent, self._ident(output), tuple(rows), weight,
-                           self._span(meta))
+                           span)
 
-    def labels(self, meta: Meta, c: list[Token]) -> t.Ident:
+    def labels(self, span: Span, c: list[Token]) -> t.Ident:
         return self._ident(c[0])
 
-    def table_rows(self, meta: Meta, c: list[Any]) -> list[tuple[t.TableCell, ...]]:
+    def table_rows(self, span: Span, c: list[Any]) -> list[tuple[t.TableCell, ...]]:
         return list(c)
 
-    def table_row(self, meta: Meta, c: list[t.TableCell]) -> tuple[t.TableCell, ...]:
+    def table_row(self, span: Span, c: list[t.TableCell]) -> tuple[t.TableCell, ...]:
         return tuple(c)
 
-    def table_cell(self, meta: Meta, c: list[Token]) -> t.TableCell:
+    def table_cell(self, span: Span, c: list[Token]) -> t.TableCell:
         token = c[0]
         span = self._tok(token)
         value: m.Expr = (m.Name(str(token), span) if token.type == "NAME"
                          else m.Num(float(token), str(token), span))
         return t.TableCell(value, span)
 
-    def domain_decl(self, meta: Meta, c: list[Any]) -> t.DomainDecl:
+    def domain_decl(self, span: Span, c: list[Any]) -> t.DomainDecl:
         kind, *members = c
         partial = members[-1] is not None and isinstance(members[-1], Token) \
             and members[-1].type == "ELLIPSIS"
         names = tuple(self._ident(x) for x in members if isinstance(x, Token)
                       and x.type == "NAME")
-        return t.DomainDecl(self._ident(kind), names, partial, self._span(meta))
+        return t.DomainDecl(self._ident(kind), names, partial, span)
 
-    def expect_decl(self, meta: Meta, c: list[Any]) -> t.ExpectDecl:
+    def expect_decl(self, span: Span, c: list[Any]) -> t.ExpectDecl:
         tolerance = c[-1]
         items = c[:-1]
         operands = tuple(x for x in items if not (isinstance(x, Token) and x.type == "COMPARE"))
         operators = tuple(str(x) for x in items if isinstance(x, Token) and x.type == "COMPARE")
-        return t.ExpectDecl(operands, operators, tolerance, self._span(meta))
+        return t.ExpectDecl(operands, operators, tolerance, span)
 
-    def expect_monotone(self, meta: Meta, c: list[Any]) -> t.MonotoneDecl:
+    def expect_monotone(self, span: Span, c: list[Any]) -> t.MonotoneDecl:
         output, direction, ref, tolerance = c
         return t.MonotoneDecl(self._ident(output), direction == "increasing", ref, tolerance,
-                              self._span(meta))
+                              span)
 
-    def direction(self, meta: Meta, c: list[Token]) -> str:
+    def direction(self, span: Span, c: list[Token]) -> str:
         return str(c[0])
 
-    def expect_fires(self, meta: Meta, c: list[Any]) -> t.ExpectDecl:
-        span = self._span(meta)
+    def expect_fires(self, span: Span, c: list[Any]) -> t.ExpectDecl:
         return t.ExpectDecl((m.Name(COVERAGE, span), m.Num(0.0, "0", span)), (">",), None, span,
                             spelling="fires")
 
-    def tolerance(self, meta: Meta, c: list[Any]) -> m.Expr:
+    def tolerance(self, span: Span, c: list[Any]) -> m.Expr:
         return c[0]  # type: ignore[no-any-return]
 
-    def call(self, meta: Meta, c: list[Any]) -> m.Call:
+    def call(self, span: Span, c: list[Any]) -> m.Call:
         args = tuple(x for x in c[1:] if x is not None)
-        return m.Call(str(c[0]), args, self._span(meta))
+        return m.Call(str(c[0]), args, span)
 
-    def unit(self, meta: Meta, c: list[Any]) -> m.Unit:
-        return m.Unit(c[0], "deg", self._span(meta))
+    def unit(self, span: Span, c: list[Any]) -> m.Unit:
+        return m.Unit(c[0], "deg", span)
 
-    def neg(self, meta: Meta, c: list[Any]) -> m.Unary:
-        return m.Unary("-", c[0], self._span(meta))
+    def neg(self, span: Span, c: list[Any]) -> m.Unary:
+        return m.Unary("-", c[0], span)
 
-    def pos(self, meta: Meta, c: list[Any]) -> m.Unary:
-        return m.Unary("+", c[0], self._span(meta))
+    def pos(self, span: Span, c: list[Any]) -> m.Unary:
+        return m.Unary("+", c[0], span)
 
-    def _binary(self, op: str, meta: Meta, c: list[Any]) -> m.Binary:
-        return m.Binary(op, c[0], c[1], self._span(meta))  # type: ignore[arg-type]
+    def _binary(self, op: str, span: Span, c: list[Any]) -> m.Binary:
+        return m.Binary(op, c[0], c[1], span)  # type: ignore[arg-type]
 
-    def add(self, meta: Meta, c: list[Any]) -> m.Binary:
-        return self._binary("+", meta, c)
+    def add(self, span: Span, c: list[Any]) -> m.Binary:
+        return self._binary("+", span, c)
 
-    def sub(self, meta: Meta, c: list[Any]) -> m.Binary:
-        return self._binary("-", meta, c)
+    def sub(self, span: Span, c: list[Any]) -> m.Binary:
+        return self._binary("-", span, c)
 
-    def mul(self, meta: Meta, c: list[Any]) -> m.Binary:
-        return self._binary("*", meta, c)
+    def mul(self, span: Span, c: list[Any]) -> m.Binary:
+        return self._binary("*", span, c)
 
-    def div(self, meta: Meta, c: list[Any]) -> m.Binary:
-        return self._binary("/", meta, c)
+    def div(self, span: Span, c: list[Any]) -> m.Binary:
+        return self._binary("/", span, c)
 
-    def pow(self, meta: Meta, c: list[Any]) -> m.Binary:
-        return self._binary("^", meta, c)
+    def pow(self, span: Span, c: list[Any]) -> m.Binary:
+        return self._binary("^", span, c)
 

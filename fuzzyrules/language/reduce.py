@@ -1,0 +1,308 @@
+"""Rule text -> nodes in one pass: lark's LALR tables and contextual lexer drive the parse, and
+each reduction builds the project's node at once, so no parse tree is kept.
+
+lark's own tree building (a `Tree` per reduction, positions propagated by walking each node's
+children, then a `Transformer` pass) cost about two thirds of a load and held the whole tree
+in memory: 1.8 GB for 8,000 rules of 95-term sums. Here a node's span is computed the way
+lark's ``propagate_positions`` computes it (from the first and last child that takes up text,
+parentheses and line ends included), and its height in lark's tree is counted, so the depth
+limit refuses exactly what it refused before.
+
+A reduction is given to ``build(name, span, children)`` with the children lark's tree would
+have had (anonymous tokens dropped, ``_rule`` contents spliced in, None for a missing
+``[optional]``). Rules with an expanding ``?`` and one child pass it through unchanged.
+
+Errors are not said here: on any syntax error, or a statement deeper than the limit, `reduce`
+returns the problem's kind and the caller reparses with lark's tree parser, whose exception
+and tree are what the diagnostics are made from.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from lark import Lark, Token, Tree
+from lark.parse_tree_builder import maybe_create_child_filter
+from lark.parsers.lalr_analysis import Shift
+
+__all__ = ["Deep", "Reduced", "SyntaxProblem", "reduce"]
+
+Build = Callable[[str, tuple[int, int, int, int], list[Any]], Any]
+
+# A value's extent on the stack: line, column, start offset, end line, end column, end offset
+# of the text it covers (parentheses included), and its height in lark's tree; None when it
+# covers no text (an empty repetition).
+_Extent = tuple[int, int, int, int, int, int, int]
+
+
+@dataclass(frozen=True)
+class Reduced:
+    """The start rule's children: the statements as nodes."""
+
+    statements: list[Any]
+
+
+@dataclass(frozen=True)
+class SyntaxProblem:
+    """The text does not parse: lark's tree parser says where and why."""
+
+
+@dataclass(frozen=True)
+class Deep:
+    """A statement's tree is deeper than the limit: its line, column and text offsets."""
+
+    line: int
+    column: int
+    start: int
+    end: int
+
+
+class _Spliced:
+    """The children of a ``_rule``, which lark splices into its parent (``.children``)."""
+
+    __slots__ = ("children",)
+
+    def __init__(self, children: list[Any]) -> None:
+        self.children = children
+
+
+@dataclass(frozen=True)
+class _Rule:
+    size: int
+    name: str
+    kind: str  # "node", "expand" (a `?rule`: one child passes through), "splice" (a `_rule`)
+    keep: Callable[[list[Any]], list[Any]]  # lark's child filter
+    statement: bool
+    origin: str
+    unit: bool  # `?a: b`, one symbol kept as it is
+
+
+def _identity(children: list[Any]) -> list[Any]:
+    return children
+
+
+@functools.cache
+def _rules(lark: Lark, statements: frozenset[str]) -> dict[Any, _Rule]:
+    """Each grammar rule as what a reduction by it does, from lark's own rule options."""
+    table = {}
+    for rule in lark.rules:
+        options = rule.options
+        name = rule.alias or options.template_source or rule.origin.name
+        keep = maybe_create_child_filter(
+            rule.expansion, options.keep_all_tokens, False,
+            list(options.empty_indices) if lark.options.maybe_placeholders else [])
+        kind = "splice" if rule.origin.name.startswith("_") else \
+            "expand" if options.expand1 and not rule.alias else "node"
+        size = len(rule.expansion)
+        table[rule] = _Rule(size, name, kind, keep(_identity) if keep is not None else _identity,
+                            name in statements, rule.origin.name,
+                            kind == "expand" and size == 1 and keep is None)
+    return table
+
+
+@dataclass(frozen=True)
+class _Scanner:
+    """A lark lexer's compiled form: its terminals as regular expressions, in lark's order,
+    and its callbacks (keywords told from names, backquotes dropped)."""
+
+    patterns: tuple[Any, ...]
+    callbacks: dict[str, Callable[[Token], Token]]
+
+
+def _scanner(lexer: Any) -> _Scanner:
+    return _Scanner(tuple(lexer.scanner._mres), dict(lexer.callback))
+
+
+class _Lexers:
+    """The contextual lexer, read with one regular expression: every terminal (lark's root
+    lexer) is tried first, and only when what it finds is not a terminal the parser's state
+    accepts is that state's own lexer compiled and tried. Both try terminals in the same
+    order, so a match the state accepts is the one the state's lexer would find; a fresh
+    process compiles a few expressions instead of one per state."""
+
+    def __init__(self, lark: Lark) -> None:
+        contextual = lark.parser.lexer
+        self.lexers = contextual.lexers
+        self.root = _scanner(contextual.root_lexer)
+        self.newlines = frozenset(contextual.root_lexer.newline_types)
+        self.ignore = frozenset(contextual.root_lexer.ignore_types)
+        self.accepted: dict[int, frozenset[str]] = {}
+        self.states: dict[int, _Scanner] = {}
+
+    def accepts(self, state: int) -> frozenset[str]:
+        found = self.accepted.get(state)
+        if found is None:
+            found = self.accepted[state] = frozenset(t.name for t in self.lexers[state].terminals)
+        return found
+
+    def scanner(self, state: int) -> _Scanner:
+        found = self.states.get(state)
+        if found is None:
+            found = self.states[state] = _scanner(self.lexers[state])
+        return found
+
+
+class _Actions(dict[int, dict[str, Any]]):
+    """lark's parse table, a state's row made on first use: each terminal's next state (a
+    shift) or `_Rule` (a reduction; lark's rule objects hash by a Python method)."""
+
+    def __init__(self, lark: Lark, rules: dict[Any, _Rule]) -> None:
+        super().__init__()
+        self.table = lark.parser.parser.parser.parse_table.states
+        self.rules = rules
+        self.gotos: dict[int, dict[str, int]] = {}
+
+    def __missing__(self, state: int) -> dict[str, Any]:
+        row = self.table[state]
+        self[state] = {kind: arg if action is Shift else self.rules[arg]
+                       for kind, (action, arg) in row.items()}
+        self.gotos[state] = {kind: arg for kind, (action, arg) in row.items()
+                             if action is Shift}
+        return self[state]
+
+    def goto(self, state: int, rule: str) -> int:
+        found = self.gotos.get(state)
+        if found is None:
+            self.__missing__(state)
+            found = self.gotos[state]
+        return found[rule]
+
+
+@functools.cache
+def _tables(lark: Lark, statements: frozenset[str]) -> tuple[_Actions, _Lexers]:
+    return _Actions(lark, _rules(lark, statements)), _Lexers(lark)
+
+
+@functools.cache
+def _kept_terminals(lark: Lark) -> frozenset[str]:
+    """The terminals some rule keeps as a child; the others only need their extent."""
+    return frozenset(sym.name for rule in lark.rules for sym in rule.expansion
+                     if sym.is_term and (rule.options.keep_all_tokens
+                                            or not getattr(sym, "filter_out", False)))
+
+
+def _match(scanner: _Scanner, text: str, pos: int) -> Any:
+    for pattern in scanner.patterns:
+        match = pattern.match(text, pos)
+        if match:
+            return match
+    return None
+
+
+def reduce(lark: Lark, text: str, build: Build, statements: frozenset[str],
+           max_depth: int) -> Reduced | SyntaxProblem | Deep:
+    """Parse ``text`` with ``lark``'s tables and lexers, building nodes with ``build``.
+    ``statements`` names the rules whose nodes sit at depth 2 (under the start rule), where a
+    tree deeper than ``max_depth`` is noticed."""
+    actions, lexers = _tables(lark, statements)
+    root, newlines, ignore = lexers.root, lexers.newlines, lexers.ignore
+    kept = _kept_terminals(lark)
+    table = lark.parser.parser.parser.parse_table
+    end = table.end_states["start"]
+    state_stack = [table.start_states["start"]]
+    values: list[Any] = []
+    extents: list[_Extent | None] = []
+    deep: Deep | None = None
+    pos, line, line_start, size = 0, 1, 0, len(text)
+    while True:
+        token: Token | None = None
+        kind = "$END"
+        while pos < size:  # the next token, as lark's lexer for this state reads it
+            state = state_stack[-1]
+            scanner = root
+            while True:
+                match = _match(scanner, text, pos)
+                if match is None:
+                    return SyntaxProblem()
+                value, kind = match.group(0), match.lastgroup
+                end_line, end_start = line, line_start
+                if kind in newlines:
+                    count = value.count("\n")
+                    if count:
+                        end_line += count
+                        end_start = pos + value.rindex("\n") + 1
+                end_pos = pos + len(value)
+                callback = scanner.callbacks.get(kind)
+                if callback is not None or kind in kept:
+                    token = Token(kind, value, pos, line, pos - line_start + 1, end_line,
+                                  end_pos - end_start + 1, end_pos)
+                    if callback is not None:
+                        token = callback(token)
+                        kind = token.type
+                if kind in lexers.accepts(state) or scanner is not root:
+                    break
+                scanner, token = lexers.scanner(state), None
+            extent = (line, pos - line_start + 1, pos, end_line, end_pos - end_start + 1,
+                      end_pos, 0)
+            pos, line, line_start = end_pos, end_line, end_start
+            if kind in ignore:
+                kind, token = "$END", None
+                continue
+            break
+        while True:
+            rule = actions[state_stack[-1]].get(kind)
+            if rule is None:
+                return SyntaxProblem()
+            if type(rule) is int:  # a shift
+                if kind == "$END":
+                    return SyntaxProblem()
+                state_stack.append(rule)
+                values.append(token)
+                extents.append(extent)
+                break
+            if rule.unit:  # `?a: b`: the value and its extent stay, only the state changes
+                state_stack[-1] = actions.goto(state_stack[-2], rule.origin)
+                continue
+            node, span = _reduce(rule, values, extents, build)
+            if rule.statement and span is not None and span[6] >= max_depth:
+                deep = Deep(span[0], span[1], span[2], span[5])
+            del state_stack[len(state_stack) - rule.size:]
+            state_stack.append(actions.goto(state_stack[-1], rule.origin))
+            values.append(node)
+            extents.append(span)
+            if kind == "$END" and state_stack[-1] == end:
+                if deep is not None:
+                    return deep
+                return Reduced(node.children if isinstance(node, Tree) else list(node))
+
+
+def _reduce(rule: _Rule, values: list[Any], extents: list[_Extent | None],
+            build: Build) -> tuple[Any, _Extent | None]:
+    """Pop one rule's children off the stacks; its node and extent."""
+    size = rule.size
+    if size:
+        raw = values[-size:]
+        spans = extents[-size:]
+        del values[-size:]
+        del extents[-size:]
+    else:
+        raw, spans = [], []
+    first = last = None
+    height = 0
+    for span in spans:
+        if span is not None:
+            if first is None:
+                first = span
+            last = span
+            if span[6] > height:
+                height = span[6]
+    children = rule.keep(raw)
+    if rule.kind == "splice":
+        extent = None if first is None or last is None else \
+            (first[0], first[1], first[2], last[3], last[4], last[5], height)
+        return _Spliced(children), extent
+    if rule.kind == "expand" and len(children) == 1:
+        child = children[0]
+        if isinstance(child, Token):  # its own extent: lark gives tokens no container
+            return child, next(span for item, span in zip(raw, spans, strict=True)
+                                  if item is child)
+        if first is None or last is None:
+            return child, None
+        return child, (first[0], first[1], first[2], last[3], last[4], last[5], height)
+    if first is None or last is None:
+        return build(rule.name, (1, 1, 1, 2), children), None
+    node = build(rule.name, (first[0], first[1], last[3], last[4]), children)
+    return node, (first[0], first[1], first[2], last[3], last[4], last[5], height + 1)
