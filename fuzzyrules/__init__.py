@@ -7,6 +7,8 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 from .engine.engine import Engine, Explanation
 from .errors import (
     Diagnostic,
@@ -16,9 +18,11 @@ from .errors import (
     RuleBaseError,
     RuleFileNotFoundError,
 )
-from .fitting import fit, genfis
 from .loading import dump, load, loads
 from .rule_base import RuleBase, Variables
+
+if TYPE_CHECKING:
+    from .fitting import fit, genfis
 
 __version__ = "0.1.0"
 
@@ -40,3 +44,13 @@ __all__ = [
     "load",
     "loads",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """`fit` and `genfis` on first use: fitting is not needed to load and evaluate, and
+    importing it cost a sixth of ``import fuzzyrules``."""
+    if name in ("fit", "genfis"):
+        from . import fitting
+
+        return getattr(fitting, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -5,15 +5,20 @@ from __future__ import annotations
 import os
 import stat
 from importlib.resources.abc import Traversable
+from pathlib import Path
 from typing import IO
 
-from . import formats
 from .errors import Diagnostic, RuleBaseError, RuleFileNotFoundError
 from .language.text import loads
 from .limits import MAX_SOURCE_CHARS
 from .rule_base import RuleBase
 
-__all__ = ["Source", "TooLarge", "dump", "load", "loads", "read_bounded", "read_text"]
+__all__ = ["FOREIGN_EXTENSIONS", "Source", "TooLarge", "dump", "load", "loads", "read_bounded",
+           "read_text"]
+
+FOREIGN_EXTENSIONS = (".fll", ".fcl", ".fis")
+"""The extensions `formats` reads other than rule text: only these import the readers, so
+loading a ``.rules`` file does not pay for importing them."""
 
 Source = str | os.PathLike[str] | IO[str] | IO[bytes] | Traversable
 """What `load` reads: a path, an open file (text or binary), or an `importlib.resources`
@@ -27,7 +32,7 @@ def load(source: Source) -> RuleBase:
     file is named by its ``name`` (``<stdin>`` for standard input), else ``<stream>``."""
     if isinstance(source, str | os.PathLike):
         name = os.fspath(source)
-        return formats.reads(read_text(name), name)
+        return _reads(read_text(name), name)
     if isinstance(source, Traversable):
         name = str(source)
         try:
@@ -36,17 +41,28 @@ def load(source: Source) -> RuleBase:
             raise _missing(name) from None
         except OSError as exc:
             raise _unreadable(name, exc.strerror or str(exc)) from None
-        return formats.reads(_bounded(data, name), name)
+        return _reads(_bounded(data, name), name)
     given = getattr(source, "name", None)
     name = given if isinstance(given, str) else "<stream>"
     content = source.read(MAX_SOURCE_CHARS + 1)  # the parser refuses more text (FR005)
     text = content if isinstance(content, str) else _bounded(content, name)
-    return formats.reads(text, name)
+    return _reads(text, name)
+
+
+def _reads(text: str, name: str) -> RuleBase:
+    """What `formats.reads` gives, with the readers of other formats imported only for them."""
+    if Path(name).suffix.lower() in FOREIGN_EXTENSIONS:
+        from . import formats
+
+        return formats.reads(text, name)
+    return loads(text, path=name)
 
 
 def dump(rule_base: RuleBase, path: str | os.PathLike[str]) -> None:
     """Write a rule base to ``path`` in the format its extension names; `ExportError` (a
     `FuzzyRulesError`) when that format cannot express it."""
+    from . import formats
+
     formats.dump(rule_base, path)
 
 

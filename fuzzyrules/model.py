@@ -63,7 +63,7 @@ def _span() -> Span:
 # --- expressions -------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Num:
     """A number literal; ``text`` keeps its spelling for formatting."""
 
@@ -72,20 +72,20 @@ class Num:
     span: Span = _span()
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Name:
     name: str
     span: Span = _span()
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Unary:
     op: Literal["-", "+"]
     operand: Expr
     span: Span = _span()
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Binary:
     op: Literal["+", "-", "*", "/", "^"]
     left: Expr
@@ -93,7 +93,7 @@ class Binary:
     span: Span = _span()
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Unit:
     """A quantity with a unit suffix, e.g. ``30 deg`` (radians inside the engine)."""
 
@@ -102,14 +102,14 @@ class Unit:
     span: Span = _span()
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Call:
     func: str
     args: tuple[Expr, ...]
     span: Span = _span()
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Indexed:
     """An element of an input array, ``obstacle[2, 3]``; indices are expressions until resolved."""
 
@@ -118,7 +118,7 @@ class Indexed:
     span: Span = _span()
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Keyword:
     """``input = value`` inside an output call of an ``expect`` line: ``reward(free=1)``."""
 
@@ -127,7 +127,7 @@ class Keyword:
     span: Span = _span()
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Point:
     """An ``(x, y)`` pair, used by point-list membership families."""
 

@@ -154,6 +154,7 @@ class _Actions(dict[int, dict[str, Any]]):
         self.table = lark.parser.parser.parser.parse_table.states
         self.rules = rules
         self.gotos: dict[int, dict[str, int]] = {}
+        self.chains: dict[tuple[int, int, str], int] = {}
 
     def __missing__(self, state: int) -> dict[str, Any]:
         row = self.table[state]
@@ -163,12 +164,19 @@ class _Actions(dict[int, dict[str, Any]]):
                              if action is Shift}
         return self[state]
 
-    def goto(self, state: int, rule: str) -> int:
-        found = self.gotos.get(state)
+    def units(self, below: int, top: int, kind: str) -> int:
+        """The state after every unit reduction (`?a: b`) due on ``kind`` from ``top`` over
+        ``below``: a chain like product -> sum, taken once per pair of states."""
+        key = (below, top, kind)
+        found = self.chains.get(key)
         if found is None:
-            self.__missing__(state)
-            found = self.gotos[state]
-        return found[rule]
+            found = top
+            rule = self[found].get(kind)
+            while isinstance(rule, _Rule) and rule.unit:
+                found = self.gotos[below][rule.origin]
+                rule = self[found].get(kind)
+            self.chains[key] = found
+        return found
 
 
 @functools.cache
@@ -198,7 +206,10 @@ def reduce(lark: Lark, text: str, build: Build, statements: frozenset[str],
     ``statements`` names the rules whose nodes sit at depth 2 (under the start rule), where a
     tree deeper than ``max_depth`` is noticed."""
     actions, lexers = _tables(lark, statements)
-    root, newlines, ignore = lexers.root, lexers.newlines, lexers.ignore
+    gotos = actions.gotos
+    root, newlines, ignore, accepted = lexers.root, lexers.newlines, lexers.ignore, lexers.accepted
+    root_match = root.patterns[0].match if len(root.patterns) == 1 else \
+        functools.partial(_match, root)
     kept = _kept_terminals(lark)
     table = lark.parser.parser.parser.parse_table
     end = table.end_states["start"]
@@ -214,7 +225,7 @@ def reduce(lark: Lark, text: str, build: Build, statements: frozenset[str],
             state = state_stack[-1]
             scanner = root
             while True:
-                match = _match(scanner, text, pos)
+                match = root_match(text, pos) if scanner is root else _match(scanner, text, pos)
                 if match is None:
                     return SyntaxProblem()
                 value, kind = match.group(0), match.lastgroup
@@ -232,7 +243,7 @@ def reduce(lark: Lark, text: str, build: Build, statements: frozenset[str],
                     if callback is not None:
                         token = callback(token)
                         kind = token.type
-                if kind in lexers.accepts(state) or scanner is not root:
+                if kind in (accepted.get(state) or lexers.accepts(state)) or scanner is not root:
                     break
                 scanner, token = lexers.scanner(state), None
             extent = (line, pos - line_start + 1, pos, end_line, end_pos - end_start + 1,
@@ -254,13 +265,13 @@ def reduce(lark: Lark, text: str, build: Build, statements: frozenset[str],
                 extents.append(extent)
                 break
             if rule.unit:  # `?a: b`: the value and its extent stay, only the state changes
-                state_stack[-1] = actions.goto(state_stack[-2], rule.origin)
+                state_stack[-1] = actions.units(state_stack[-2], state_stack[-1], kind)
                 continue
             node, span = _reduce(rule, values, extents, build)
             if rule.statement and span is not None and span[6] >= max_depth:
                 deep = Deep(span[0], span[1], span[2], span[5])
             del state_stack[len(state_stack) - rule.size:]
-            state_stack.append(actions.goto(state_stack[-1], rule.origin))
+            state_stack.append(gotos[state_stack[-1]][rule.origin])
             values.append(node)
             extents.append(span)
             if kind == "$END" and state_stack[-1] == end:

@@ -14,4 +14,5 @@ __all__ = ["loads"]
 
 def loads(text: str, *, path: str = "<string>") -> RuleBase:
     """Parse and validate rule text; ``path`` names it in diagnostics."""
-    return resolve.build(parse.parse(text, path))
+    with parse.no_cycle_collection():
+        return resolve.build(parse.parse(text, path))

@@ -139,3 +139,29 @@ def test_hold_carries_within_one_array_not_across_calls() -> None:
     assert engine.evaluate(x=np.array([1.0, 7.0, 8.0]))["y"].tolist() == [2.0, 2.0, 2.0]
     assert engine.evaluate(x=1.0) == {"y": 2.0}
     assert math.isnan(engine.evaluate(x=7.0)["y"])  # a new call: nothing before it to hold
+
+
+def test_loading_rule_text_imports_neither_fitting_nor_the_other_formats() -> None:
+    # A fresh process: what `import fuzzyrules` and a `.rules` load bring in, while `fit`
+    # and the FLL reader still come when asked for.
+    script = (
+        "import sys, fuzzyrules\n"
+        f"fuzzyrules.load({str(RULEBASES / 'reward.rules')!r}).compile(backend='numpy')\n"
+        "lazy = ('fuzzyrules.fitting', 'fuzzyrules.formats')\n"
+        "print(sorted(m for m in lazy if m in sys.modules))\n"
+        "print(fuzzyrules.fit.__module__, fuzzyrules.genfis.__module__)\n"
+        "fuzzyrules.loads('input x on [0, 1]:\\n  a = ramp(0, 1)\\noutput y : weighted_average\\n"
+        "if x is a then y = 1\\n')\n"
+    )
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                         check=True).stdout.splitlines()
+    assert out == ["[]", "fuzzyrules.fitting.fit fuzzyrules.fitting.genfis"]
+    with pytest.raises(AttributeError, match="no attribute 'fitt'"):
+        fuzzyrules.fitt  # noqa: B018
+
+
+def test_the_extensions_load_hands_to_formats_are_the_other_formats() -> None:
+    from fuzzyrules import formats
+    from fuzzyrules.loading import FOREIGN_EXTENSIONS
+
+    assert set(FOREIGN_EXTENSIONS) == set(formats.FORMATS) - {".rules"}
