@@ -4,18 +4,27 @@ timed in its own process, with that process's peak memory.
     python bench/lint.py                  # every shape, a markdown table on stdout
     python bench/lint.py --only grid      # the shapes whose name contains 'grid'
     python bench/lint.py --timeout 120    # a run still going after 120 s is stopped
+    python bench/lint.py --fresh 7        # import + first load of reward.rules, 7 processes
+    python bench/lint.py --fresh 7 --against ../old   # the same, alternating with a checkout
 
 Each row writes its file under --out (kept, so a slow case can be profiled by hand), then runs
 ``load`` (`fuzzyrules.load` and nothing else), ``fuzzyrules lint`` and ``fuzzyrules check`` as
 subprocesses; the figures are wall time, the child's CPU time (user + system, steadier on a
 shared machine) and its peak resident memory. The lint column also gives how many
 diagnostics it printed, so two versions can be compared shape by shape.
+
+``--fresh N`` instead times what a program pays before its first evaluation: ``import
+fuzzyrules``, then the first load + compile of the robot's reward (numpy backend), each in a
+new process, N times (medians of CPU time, which other work on a shared machine inflates
+less than wall time). ``--against DIR`` runs the same in processes that import fuzzyrules
+from the checkout DIR instead, alternating with this one, so both are measured in one run.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -142,12 +151,48 @@ def run(command: str, path: Path, timeout: float) -> Run:
     return Run(seconds, cpu, usage.ru_maxrss / 1024, lines, True)
 
 
+REWARD = ROOT / "robot" / "rulebases" / "reward.rules"
+FRESH = """import time
+cpu = time.process_time()
+import fuzzyrules
+imported = time.process_time()
+fuzzyrules.load({path!r}).compile(backend="numpy")
+print(imported - cpu, time.process_time() - imported)
+"""
+
+
+def fresh(runs: int, against: Path | None) -> None:
+    """Import and the first load + compile of the reward, each in a new process: medians of
+    CPU time, alternating with the checkout ``against`` when given."""
+    trees = {"this checkout": ROOT} | ({against.name: against} if against else {})
+    times: dict[str, list[tuple[float, float]]] = {name: [] for name in trees}
+    for k in range(runs + 1):  # the first round fills the parser's cache folder
+        for name, tree in trees.items():
+            env = dict(os.environ, PYTHONPATH=str(tree))
+            out = subprocess.run([sys.executable, "-c", FRESH.format(path=str(REWARD))],
+                                 env=env, cwd=tree, check=True, capture_output=True,
+                                 text=True).stdout.split()
+            if k:
+                times[name].append((float(out[0]), float(out[1])))
+    print("| fuzzyrules from | `import fuzzyrules` ms CPU | first load + compile ms CPU |")
+    print("|---|---:|---:|")
+    for name, rows in times.items():
+        imports, loads = (statistics.median(r[i] for r in rows) * 1e3 for i in (0, 1))
+        print(f"| {name} | {imports:.0f} | {loads:.1f} |")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--only", default="", help="run the shapes whose name contains this")
     parser.add_argument("--timeout", type=float, default=300.0, help="seconds per run")
     parser.add_argument("--out", type=Path, default=ROOT / "out" / "bench-lint")
+    parser.add_argument("--fresh", type=int, default=0, metavar="N",
+                        help="time import + the reward's first load in N new processes")
+    parser.add_argument("--against", type=Path, help="with --fresh: another checkout too")
     args = parser.parse_args()
+    if args.fresh:
+        fresh(args.fresh, args.against.resolve() if args.against else None)
+        return
     args.out.mkdir(parents=True, exist_ok=True)
     print("| rule base | load | lint (diagnostics) | check |")
     print("|---|---:|---:|---:|")

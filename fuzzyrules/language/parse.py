@@ -37,7 +37,7 @@ def parse(text: str, path: str = "<string>") -> t.Document:
     prescan(text, path)
     padded = text if text.endswith("\n") else text + "\n"
     with no_cycle_collection():
-        result = reduce(parser(), padded, _Builder(path).build, _STATEMENTS, MAX_DEPTH)
+        result = reduce(parser(), padded, path, _Builder(path).method, _STATEMENTS, MAX_DEPTH)
     if isinstance(result, SyntaxProblem):
         _refuse_tree(padded, text, path)
     elif isinstance(result, Deep):
@@ -236,6 +236,10 @@ def _missing_colon(exc: UnexpectedToken, text: str, path: str) -> Diagnostic | N
 # --- tree building -----------------------------------------------------------------------
 
 
+def _tree(rule: str, span: Span, children: list[Any]) -> Tree[Any]:
+    return Tree(rule, children)
+
+
 class _Builder:
     """Builds `tree` and `model` nodes only, one per reduction of the parser (`reduce`); all
     meaning is checked later, in `resolve`. A method is named after its grammar rule (or the
@@ -243,17 +247,13 @@ class _Builder:
 
     def __init__(self, path: str) -> None:
         self.path = path
-        self._methods: dict[str, Callable[[Span, list[Any]], Any]] = {}
 
-    def build(self, rule: str, where: tuple[int, int, int, int], c: list[Any]) -> Any:
-        """The node of one reduction; a rule with no method here makes a plain `Tree`."""
-        method = self._methods.get(rule)
-        if method is None:
-            method = getattr(self, rule, None) if not rule.startswith("_") else None
-            if method is None:
-                return Tree(rule, c)
-            self._methods[rule] = method
-        return method(Span(self.path, *where), c)
+    def method(self, rule: str) -> Callable[[Span, list[Any]], Any]:
+        """The method that builds a node of ``rule``; a plain `Tree` for a rule with none."""
+        found = getattr(self, rule, None) if not rule.startswith("_") else None
+        if found is None:
+            return functools.partial(_tree, rule)
+        return found  # type: ignore[no-any-return]
 
     def _tok(self, token: Token) -> Span:
         return Span(self.path, token.line or 1, token.column or 1,

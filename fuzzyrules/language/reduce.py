@@ -8,9 +8,9 @@ lark's ``propagate_positions`` computes it (from the first and last child that t
 parentheses and line ends included), and its height in lark's tree is counted, so the depth
 limit refuses exactly what it refused before.
 
-A reduction is given to ``build(name, span, children)`` with the children lark's tree would
-have had (anonymous tokens dropped, ``_rule`` contents spliced in, None for a missing
-``[optional]``). Rules with an expanding ``?`` and one child pass it through unchanged.
+A reduction is given to the method ``build(name)`` returns, with its span and the children
+lark's tree would have had (anonymous tokens dropped, ``_rule`` contents spliced in, None
+for a missing ``[optional]``). A ``?rule`` with one child passes it through unchanged.
 
 Errors are not said here: on any syntax error, or a statement deeper than the limit, `reduce`
 returns the problem's kind and the caller reparses with lark's tree parser, whose exception
@@ -28,9 +28,11 @@ from lark import Lark, Token, Tree
 from lark.parse_tree_builder import maybe_create_child_filter
 from lark.parsers.lalr_analysis import Shift
 
+from ..errors import Span
+
 __all__ = ["Deep", "Reduced", "SyntaxProblem", "reduce"]
 
-Build = Callable[[str, tuple[int, int, int, int], list[Any]], Any]
+Build = Callable[[str], Callable[[Span, list[Any]], Any]]
 
 # A value's extent on the stack: line, column, start offset, end line, end column, end offset
 # of the text it covers (parentheses included), and its height in lark's tree; None when it
@@ -200,12 +202,13 @@ def _match(scanner: _Scanner, text: str, pos: int) -> Any:
     return None
 
 
-def reduce(lark: Lark, text: str, build: Build, statements: frozenset[str],
+def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset[str],
            max_depth: int) -> Reduced | SyntaxProblem | Deep:
     """Parse ``text`` with ``lark``'s tables and lexers, building nodes with ``build``.
     ``statements`` names the rules whose nodes sit at depth 2 (under the start rule), where a
     tree deeper than ``max_depth`` is noticed."""
     actions, lexers = _tables(lark, statements)
+    methods = {rule.name: build(rule.name) for rule in actions.rules.values()}
     gotos = actions.gotos
     root, newlines, ignore, accepted = lexers.root, lexers.newlines, lexers.ignore, lexers.accepted
     root_match = root.patterns[0].match if len(root.patterns) == 1 else \
@@ -267,7 +270,7 @@ def reduce(lark: Lark, text: str, build: Build, statements: frozenset[str],
             if rule.unit:  # `?a: b`: the value and its extent stay, only the state changes
                 state_stack[-1] = actions.units(state_stack[-2], state_stack[-1], kind)
                 continue
-            node, span = _reduce(rule, values, extents, build)
+            node, span = _reduce(rule, values, extents, methods, path)
             if rule.statement and span is not None and span[6] >= max_depth:
                 deep = Deep(span[0], span[1], span[2], span[5])
             del state_stack[len(state_stack) - rule.size:]
@@ -281,25 +284,26 @@ def reduce(lark: Lark, text: str, build: Build, statements: frozenset[str],
 
 
 def _reduce(rule: _Rule, values: list[Any], extents: list[_Extent | None],
-            build: Build) -> tuple[Any, _Extent | None]:
+            methods: dict[str, Callable[[Span, list[Any]], Any]],
+            path: str) -> tuple[Any, _Extent | None]:
     """Pop one rule's children off the stacks; its node and extent."""
     size = rule.size
-    if size:
+    if size == 1:
+        raw = [values.pop()]
+        spans = [extents.pop()]
+    elif size:
         raw = values[-size:]
         spans = extents[-size:]
         del values[-size:]
         del extents[-size:]
     else:
         raw, spans = [], []
-    first = last = None
-    height = 0
-    for span in spans:
-        if span is not None:
-            if first is None:
-                first = span
-            last = span
-            if span[6] > height:
-                height = span[6]
+    if not spans or None in spans:
+        located = [span for span in spans if span is not None]
+        first, last = (located[0], located[-1]) if located else (None, None)
+    else:
+        first, last = spans[0], spans[-1]
+    height = max([span[6] for span in spans if span is not None], default=0)
     children = rule.keep(raw)
     if rule.kind == "splice":
         extent = None if first is None or last is None else \
@@ -309,11 +313,12 @@ def _reduce(rule: _Rule, values: list[Any], extents: list[_Extent | None],
         child = children[0]
         if isinstance(child, Token):  # its own extent: lark gives tokens no container
             return child, next(span for item, span in zip(raw, spans, strict=True)
-                                  if item is child)
+                               if item is child)
         if first is None or last is None:
             return child, None
         return child, (first[0], first[1], first[2], last[3], last[4], last[5], height)
+    method = methods[rule.name]
     if first is None or last is None:
-        return build(rule.name, (1, 1, 1, 2), children), None
-    node = build(rule.name, (first[0], first[1], last[3], last[4]), children)
+        return method(Span(path, 1, 1, 1, 2), children), None
+    node = method(Span(path, first[0], first[1], last[3], last[4]), children)
     return node, (first[0], first[1], first[2], last[3], last[4], last[5], height + 1)

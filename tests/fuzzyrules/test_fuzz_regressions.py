@@ -166,6 +166,19 @@ def test_a_long_not_chain_is_refused_at_its_201st_not() -> None:
     assert (error.code, error.line, error.column) == ("FR006", 4, 804)
 
 
+def test_a_mixed_chain_past_the_depth_limit_is_refused_at_its_first_node_too_deep() -> None:
+    # Neither chain is long (59 '*' then 150 '+'), but the tree is 212 levels deep: the
+    # statement is level 2, the sums 3-152, the products 153-211, each x under them. The
+    # first node past level 200 on the way down (the right operand first) is the x that
+    # the product at level 200 multiplies by: the 13th, at column 10 + 2 * 12 + 1 = 35. On
+    # a later line, after an indent of two, it is the same node.
+    const = "const A = " + "*".join(["x"] * 60) + "+1" * 150 + "\n"
+    error = _refused(const)
+    assert (error.code, error.line, error.column) == ("FR006", 1, 35)
+    error = _refused("system s\nconst B = 1\n\n  " + const + "const C = 2\n")
+    assert (error.code, error.line, error.column) == ("FR006", 4, 37)
+
+
 def test_hedges_and_signed_table_cells_are_not_chains() -> None:
     # 300 `not` hedges are one flat list (an even count: mu itself), and a table row of 300
     # negative cells is 300 numbers, not a chain of subtractions.

@@ -186,3 +186,25 @@ def test_an_input_without_terms_serves_first_order_consequents() -> None:
     assert error(PRESENCE + "input gain on [0, 10]\noutput y : weighted_sum\n"
                  "if gain is present then y = 1\n") == \
         "t.rules:5:12: FR101 unknown term 'present' of input 'gain'"
+
+
+def test_a_node_spans_its_text_and_a_parenthesised_operand_its_parentheses() -> None:
+    rb = fuzzyrules.loads("const A = (1 + 2) * 3\ninput x on [0, 1]:\n    t = ramp(0, 1)\n"
+                          "output y : weighted_sum, default 0\nif x is t then y = -(x) + A  # c\n")
+    product = rb.constants[0].expr
+    # "const A = " is 10 characters: "(1 + 2) * 3" is columns 11-21, "1 + 2" columns 12-16;
+    # end columns are exclusive.
+    assert (product.span.line, product.span.column, product.span.end_column) == (1, 11, 22)
+    assert (product.left.span.column, product.left.span.end_column) == (12, 17)
+    assert (product.right.span.column, product.right.span.end_column) == (21, 22)
+    # "if x is t then " is 15 characters: "y = -(x) + A" starts at 16, its sum at 20, and the
+    # condition "x is t" at 4.
+    rule = rb.rules[0]
+    consequent = rule.consequents[0]
+    assert (consequent.span.column, consequent.span.end_column) == (16, 28)
+    assert (consequent.expr.span.column, consequent.expr.span.end_column) == (20, 28)
+    assert (consequent.expr.left.span.column, consequent.expr.left.span.end_column) == (20, 24)
+    assert (rule.antecedent.span.column, rule.antecedent.span.end_column) == (4, 10)
+    # A statement runs to the start of the next line: its line end (and comment) belong to it.
+    assert (rule.span.line, rule.span.column, rule.span.end_line, rule.span.end_column) == \
+        (5, 1, 6, 1)
