@@ -4,6 +4,7 @@ timed in its own process, with that process's peak memory.
     python bench/lint.py                  # every shape, a markdown table on stdout
     python bench/lint.py --only grid      # the shapes whose name contains 'grid'
     python bench/lint.py --timeout 120    # a run still going after 120 s is stopped
+    python bench/lint.py --commands load  # only the load column
     python bench/lint.py --fresh 7        # import + first load of reward.rules, 7 processes
     python bench/lint.py --fresh 7 --against ../old   # the same, alternating with a checkout
 
@@ -186,6 +187,8 @@ def main() -> None:
     parser.add_argument("--only", default="", help="run the shapes whose name contains this")
     parser.add_argument("--timeout", type=float, default=300.0, help="seconds per run")
     parser.add_argument("--out", type=Path, default=ROOT / "out" / "bench-lint")
+    parser.add_argument("--commands", default="load,lint,check",
+                        help="which of load, lint and check to run (comma-separated)")
     parser.add_argument("--fresh", type=int, default=0, metavar="N",
                         help="time import + the reward's first load in N new processes")
     parser.add_argument("--against", type=Path, help="with --fresh: another checkout too")
@@ -203,7 +206,7 @@ def main() -> None:
         path.write_text(shape.text(), encoding="utf-8")
         cells = []
         for command in ("load", "lint", "check"):
-            if command not in shape.commands:
+            if command not in shape.commands or command not in args.commands.split(","):
                 cells.append("-")
                 continue
             result = run(command, path, args.timeout)
