@@ -363,14 +363,14 @@ class _Builder:
     def modifier(self, span: Span, c: list[Token]) -> Token:
         return c[0]
 
-    def power_modifier(self, meta: Meta, c: list[Token | None]) -> Token:
+    def power_modifier(self, span: Span, c: list[Token | None]) -> Token:
         """``power(3)``, ``power(1/3)``: one hedge token spelled as written, its span the
         whole call (resolution checks the word and the exponent)."""
         word, numerator, denominator = c
         assert word is not None and numerator is not None
         text = f"{word}({numerator}" + (f"/{denominator})" if denominator else ")")
-        return Token("NAME", text, line=meta.line, column=meta.column, end_line=meta.end_line,
-                     end_column=meta.end_column)
+        return Token("NAME", text, line=span.line, column=span.column, end_line=span.end_line,
+                     end_column=span.end_column)
 
     # consequents
     def consequents(self, span: Span, c: list[t.ConsequentDecl]) -> list[t.ConsequentDecl]:
