@@ -76,6 +76,9 @@ class NaoqiRobot:
                              "(pip install 'fuzzyrules[nao]')") from None
         self.settings = settings or NaoqiSettings()
         self.url = url
+        # a session made without a qi.Application warns that it guesses the SDK's paths,
+        # which nothing here uses: that line on stderr would only hide the run's own
+        qi.logging.setFilters("qi.path.sdklayout=error")
         self._session = qi.Session()
         try:
             self._session.connect(url)

@@ -8,6 +8,8 @@ from __future__ import annotations
 import json
 import math
 import signal
+import subprocess
+import sys
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -185,6 +187,18 @@ def test_no_robot_at_the_address_is_one_line(tmp_path: Path,
                  str(tmp_path / "out")]) == 1
     assert capsys.readouterr().err == ("robot-nav live: cannot use the NAO at tcp://127.0.0.1:1: "
                                        "Connect error: 111: Connection refused\n")
+
+
+def test_the_command_prints_that_one_line_and_nothing_from_qi(tmp_path: Path) -> None:
+    # a process of its own, so that whatever qi writes to the streams itself is seen (its
+    # warnings go to stdout)
+    result = subprocess.run(
+        [str(Path(sys.executable).parent / "robot-nav"), "live", "--robot", "tcp://127.0.0.1:1",
+         "--goal", "1,0", "--out", str(tmp_path / "out")],
+        capture_output=True, text=True, timeout=60, check=False)
+    assert (result.returncode, result.stdout, result.stderr) == (1, "", (
+        "robot-nav live: cannot use the NAO at tcp://127.0.0.1:1: Connect error: 111: "
+        "Connection refused\n"))
 
 
 def test_a_robot_not_reached_leaves_no_recording(tmp_path: Path,
