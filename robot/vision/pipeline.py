@@ -211,10 +211,12 @@ class _Classifier:
     q = p - c and c = (128, 128, 128). Scores are scaled by ``slots`` and carry the
     prototype's tag in their low bits, so one ``max`` over prototypes also names the winner
     (ties go to the earlier prototype). With at most 16 prototypes in [-255, 510]^3 the
-    products, their sums and the bias are integers below 2**24, hence exact in float32."""
+    products, their sums and the bias are integers below 2**24, hence exact in float32 in any
+    order of summation. Each prototype's score is one cv2.transform (a 1x4 affine row), folded
+    with cv2.max: a BLAS matrix product would start its thread pool, which on a busy machine
+    costs ten times the product."""
 
-    weights: NDArray[np.float32]  # (n, 3)
-    bias: NDArray[np.float32]  # (n, 1)
+    rows: tuple[NDArray[np.float32], ...]  # n x (1, 4): [weights, bias] of each prototype
     lut: ByteArray  # (256,): low byte -> label; prototype k's tag is slots - 1 - k
 
     @classmethod
@@ -230,15 +232,16 @@ class _Classifier:
         labels = np.full(slots, UNKNOWN, np.uint8)
         labels[tags] = [LABELS.index(proto.label) for proto in prototypes]
         lut = labels[np.arange(256) % slots]  # indexed by the low byte of a packed score
-        return cls(_frozen((2 * slots * q).astype(np.float32)),
-                   _frozen(bias[:, None].astype(np.float32)), _frozen(lut))
+        affine = np.hstack([2 * slots * q, bias[:, None]]).astype(np.float32)
+        return cls(tuple(_frozen(row[None, :]) for row in affine), _frozen(lut))
 
     def __call__(self, rgb: ByteArray) -> ByteArray:
         h, w = rgb.shape[:2]
-        channels = np.stack(cv2.split(rgb)).reshape(3, -1).astype(np.float32)  # C order: fast
-        scores = self.weights @ channels
-        scores += self.bias
-        low_byte = scores.max(axis=0).astype(np.int32).astype(np.uint8)
+        pixels = rgb.astype(np.float32)
+        scores = cv2.transform(pixels, self.rows[0])
+        for row in self.rows[1:]:
+            cv2.max(scores, cv2.transform(pixels, row), dst=scores)
+        low_byte = scores.astype(np.int32).astype(np.uint8)
         return _bytes(cv2.LUT(low_byte, self.lut)).reshape(h, w)
 
 
