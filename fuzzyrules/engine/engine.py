@@ -268,7 +268,9 @@ class Engine:
             if bad.any():
                 point = int(np.argmax(bad))
                 self._outside(i, x[i, point], _at(offset + point, shape))
-        np.clip(x, self._low_column, self._high_column, out=x)
+        # ufuncs rather than np.clip, whose wrappers cost more than a small block's clipping
+        np.maximum(x, self._low_column, out=x)
+        np.minimum(x, self._high_column, out=x)
 
     def _outside(self, i: int, value: float, where: str | None) -> NoReturn:
         u = self.rule_base.inputs[i].universe

@@ -184,13 +184,14 @@ def sigmoid(x: FloatArray, inflection: float, slope: float) -> FloatArray:
         check=_distinct)
 def ramp(x: FloatArray, start: float, end: float) -> FloatArray:
     # (x - start) / (end - start) serves both directions; negating both terms is exact
-    return np.clip((x - start) / (end - start), 0.0, 1.0)
+    # np.minimum/np.maximum: np.clip's wrappers cost more than a small block's ramp
+    return np.minimum(np.maximum((x - start) / (end - start), 0.0), 1.0)
 
 
 @family("power", "n", "x^n on [0, 1] (0 below, 1 above): the paper's eq. 38",
         check=_positive("n"))
 def power(x: FloatArray, n: float) -> FloatArray:
-    return _nan_mask(x) * np.power(np.clip(x, 0.0, 1.0), n)
+    return _nan_mask(x) * np.power(np.minimum(np.maximum(x, 0.0), 1.0), n)
 
 
 @family("singleton", "value", "1 at value, 0 elsewhere", compares=True)

@@ -2,7 +2,8 @@
 
 `GaussianProductLayer` is exact algebra for the common case of product conjunctions of
 Gaussian terms (with power hedges): prod_i exp(-h (x_i - c)^2 / (2 s^2)) is exp of a quadratic
-in x, so all rules at once are ``exp([x, x^2, 1] @ W)``. `GeneralLayer` handles everything else,
+in x, so all rules at once are ``exp([x, x^2, 1] @ W)``; a few other literals in those products
+(a ramp, a `not`) are factors multiplied in afterwards. `GeneralLayer` handles everything else,
 one numpy expression per rule.
 """
 
@@ -99,26 +100,37 @@ def _joined(j: m.And | m.Or, parts: list[_Node]) -> _Node:
 
 
 class GaussianProductLayer:
+    """Product conjunctions whose literals are mostly Gaussian: the Gaussians (with power
+    hedges) as one ``exp`` of a quadratic form, then each other literal (any term, any hedges)
+    once per block as a factor of the rules that name it. Each factor costs a numpy call or
+    two per block, so the layer takes at most as many of them as there are inputs; past that,
+    the general layer, which batches memberships by family, is as quick."""
+
     name = "gaussian-product"
 
-    def __init__(self, weights: FloatArray) -> None:
+    def __init__(self, weights: FloatArray, factors: list[_Factor] | None = None) -> None:
         self.weights = np.ascontiguousarray(weights.T)  # (rules, [x, x^2, 1])
         self.n = (weights.shape[0] - 1) // 2
         self.extra = self.n + 1
+        self.factors = factors or []
 
     @classmethod
     def build(cls, rb: RuleBase) -> GaussianProductLayer | None:
-        """The layer for ``rb``, or None when its rules are not Gaussian products."""
+        """The layer for ``rb``, or None when its rules are not (mostly) Gaussian products."""
         if any(rb.operators(rule)[0] != "product" for rule in rb.rules) or not rb.rules:
             return None
         index = {v.name: i for i, v in enumerate(rb.inputs)}
         n = len(rb.inputs)
         weights = np.zeros((2 * n + 1, len(rb.rules)))
+        # (input, term, hedges, repeat) -> rules; `repeat` counts the literal's earlier
+        # occurrences in the rule, so that no rule is twice in one factor's index
+        factors: dict[tuple[int, str, tuple[str, ...], int], list[int]] = {}
         for r, rule in enumerate(rb.rules):
             props = _propositions(rule.antecedent)
             if props is None:
                 return None
             error = 0.0
+            seen: dict[tuple[int, str, tuple[str, ...]], int] = {}
             for p in props:
                 if p.term == m.ANY:  # a factor of 1, unless a hedge such as `not` changes it
                     if any(hedge(h).exponent is None for h in p.hedges):
@@ -126,19 +138,19 @@ class GaussianProductLayer:
                     continue
                 variable = rb.input(p.variable)
                 term = variable.term(p.term)
-                h = 1.0
-                for name in p.hedges:
-                    power = hedge(name).exponent
-                    if power is None:
-                        return None
-                    h *= power
-                if term is None or term.family != "gaussian" or variable.outside == "allow":
-                    return None
+                assert term is not None  # semantics resolved every reference
+                i = index[p.variable]
+                powers = [hedge(name).exponent for name in p.hedges]
+                if term.family != "gaussian" or variable.outside == "allow" or None in powers:
+                    literal = (i, p.term, p.hedges)
+                    seen[literal] = seen.get(literal, -1) + 1
+                    factors.setdefault((*literal, seen[literal]), []).append(r)
+                    continue
+                h = float(np.prod([e for e in powers if e is not None]))
                 mean, sigma = term.params
                 q2 = -h / (2.0 * sigma * sigma)
                 q1 = h * mean / (sigma * sigma)
                 q0 = -h * mean * mean / (2.0 * sigma * sigma)
-                i = index[p.variable]
                 weights[i, r] += q1
                 weights[n + i, r] += q2
                 weights[2 * n, r] += q0
@@ -146,18 +158,49 @@ class GaussianProductLayer:
                 error += abs(q2) * bound * bound + abs(q1) * bound + abs(q0)
             if not error * np.finfo(float).eps <= _MAX_LOG_ERROR:  # too large, inf or NaN
                 return None
-        return cls(weights)
+        if len(factors) > n or not weights.any():
+            return None
+        terms: dict[tuple[int, str], list[tuple[tuple[str, ...], Any]]] = {}
+        for (i, name, hedges, _), rules in factors.items():
+            terms.setdefault((i, name), []).append((hedges, np.array(rules, dtype=np.intp)))
+        return cls(weights, [_factor(rb, i, name, uses) for (i, name), uses in terms.items()])
 
     def strengths(self, buffer: FloatArray) -> FloatArray:
         n = self.n
         np.multiply(buffer[:n], buffer[:n], out=buffer[n:2 * n])
         buffer[2 * n] = 1.0
         out = self.weights @ buffer
-        return np.exp(out, out=out)
+        np.exp(out, out=out)
+        if self.factors:
+            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+                for kernel, i, params, uses in self.factors:
+                    degree = kernel(buffer[i], *params)
+                    for hedges, rules in uses:
+                        mu = degree
+                        for name in reversed(hedges):
+                            mu = hedge(name).apply(mu)
+                        out[rules] *= mu
+        return out
 
     def point(self, x: list[float]) -> FloatArray:
+        if self.factors:
+            buffer = np.empty((self.n + self.extra, 1))
+            buffer[:self.n, 0] = x
+            return self.strengths(buffer)[:, 0]
         out = self.weights @ np.array([*x, *(v * v for v in x), 1.0])
         return np.exp(out, out=out)
+
+
+# a term outside the quadratic form: its kernel, input row and parameters, then the rules
+# of each of its hedged literals
+_Factor = tuple[Any, int, tuple[float, ...], list[tuple[tuple[str, ...], Any]]]
+
+
+def _factor(rb: RuleBase, i: int, name: str, uses: list[tuple[tuple[str, ...], Any]]
+            ) -> _Factor:
+    term = rb.inputs[i].term(name)
+    assert term is not None
+    return (FAMILIES[term.family].kernel, i, term.params, uses)
 
 
 # ("lit", k) | ("any", hedges) | ("read", _Read) | ("not", node) | ("and"/"or", nodes)
