@@ -237,8 +237,9 @@ class Engine:
                                      ).reshape(n)
             elif a.ndim == 0:
                 buffer[arg.start:arg.start + arg.size] = a
-            else:
-                full = np.broadcast_to(a, shape + arg.shape).reshape(n, arg.size)
+            else:  # broadcast only where the batch needs it: the wrapper costs ~10 µs
+                whole = shape + arg.shape
+                full = (a if a.shape == whole else np.broadcast_to(a, whole)).reshape(n, arg.size)
                 buffer[arg.start:arg.start + arg.size] = full.T
         return buffer, shape
 
