@@ -237,8 +237,9 @@ class Engine:
                                      ).reshape(n)
             elif a.ndim == 0:
                 buffer[arg.start:arg.start + arg.size] = a
-            else:
-                full = np.broadcast_to(a, shape + arg.shape).reshape(n, arg.size)
+            else:  # broadcast only where the batch needs it: the wrapper costs ~10 µs
+                whole = shape + arg.shape
+                full = (a if a.shape == whole else np.broadcast_to(a, whole)).reshape(n, arg.size)
                 buffer[arg.start:arg.start + arg.size] = full.T
         return buffer, shape
 
@@ -268,7 +269,9 @@ class Engine:
             if bad.any():
                 point = int(np.argmax(bad))
                 self._outside(i, x[i, point], _at(offset + point, shape))
-        np.clip(x, self._low_column, self._high_column, out=x)
+        # ufuncs rather than np.clip, whose wrappers cost more than a small block's clipping
+        np.maximum(x, self._low_column, out=x)
+        np.minimum(x, self._high_column, out=x)
 
     def _outside(self, i: int, value: float, where: str | None) -> NoReturn:
         u = self.rule_base.inputs[i].universe
