@@ -20,6 +20,7 @@ and tree are what the diagnostics are made from.
 from __future__ import annotations
 
 import functools
+import operator
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -77,9 +78,14 @@ class _Rule:
     name: str
     kind: str  # "node", "expand" (a `?rule`: one child passes through), "splice" (a `_rule`)
     keep: Callable[[list[Any]], list[Any]]  # lark's child filter
+    picks: tuple[int, ...] | None  # the children kept, when that is all the filter does
     statement: bool
     origin: str
     unit: bool  # `?a: b`, one symbol kept as it is
+    fast: bool  # a node from children picked by position: the case `reduce` makes itself
+
+
+_height = operator.itemgetter(6)
 
 
 def _identity(children: list[Any]) -> list[Any]:
@@ -99,10 +105,27 @@ def _rules(lark: Lark, statements: frozenset[str]) -> dict[Any, _Rule]:
         kind = "splice" if rule.origin.name.startswith("_") else \
             "expand" if options.expand1 and not rule.alias else "node"
         size = len(rule.expansion)
+        picks = _picks(rule, lark.options.maybe_placeholders)
         table[rule] = _Rule(size, name, kind, keep(_identity) if keep is not None else _identity,
-                            name in statements, rule.origin.name,
-                            kind == "expand" and size == 1 and keep is None)
+                            picks, name in statements, rule.origin.name,
+                            kind == "expand" and size == 1 and keep is None,
+                            kind == "node" and size > 0 and picks is not None)
     return table
+
+
+def _picks(rule: Any, placeholders: bool) -> tuple[int, ...] | None:
+    """The positions of the children lark's filter keeps, when it only drops tokens (no
+    ``_rule`` spliced in, no None for a missing ``[optional]``): a plain pick, cheaper than
+    the filter's loop. None when the filter does more."""
+    if placeholders and any(rule.options.empty_indices):
+        return None
+    picks = []
+    for index, symbol in enumerate(rule.expansion):
+        if not symbol.is_term and symbol.name.startswith("_"):
+            return None
+        if rule.options.keep_all_tokens or not (symbol.is_term and symbol.filter_out):
+            picks.append(index)
+    return tuple(picks)
 
 
 @dataclass(frozen=True)
@@ -202,6 +225,14 @@ def _match(scanner: _Scanner, text: str, pos: int) -> Any:
     return None
 
 
+def _called(callback: Callable[[Token], Token], kind: str, value: str) -> tuple[str, str]:
+    """What a lexer callback makes of a token: its terminal and text. lark's callbacks here
+    read only the token's text (a keyword told from a name, backquotes dropped), so within
+    one scanner the same text always gets the same answer, which is remembered."""
+    token = callback(Token(kind, value))
+    return token.type, token.value
+
+
 def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset[str],
            max_depth: int) -> Reduced | SyntaxProblem | Deep:
     """Parse ``text`` with ``lark``'s tables and lexers, building nodes with ``build``.
@@ -214,11 +245,14 @@ def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset
     root_match = root.patterns[0].match if len(root.patterns) == 1 else \
         functools.partial(_match, root)
     kept = _kept_terminals(lark)
+    told: dict[tuple[int, str, str], tuple[str, str]] = {}  # a callback's answers, this text
+    new_token = str.__new__
     table = lark.parser.parser.parser.parse_table
     end = table.end_states["start"]
     state_stack = [table.start_states["start"]]
     values: list[Any] = []
-    extents: list[_Extent | None] = []
+    extents: list[Any] = []  # each an `_Extent` or None; the fast path reads them unchecked
+    span: _Extent | None
     deep: Deep | None = None
     pos, line, line_start, size = 0, 1, 0, len(text)
     while True:
@@ -240,12 +274,18 @@ def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset
                         end_start = pos + value.rindex("\n") + 1
                 end_pos = pos + len(value)
                 callback = scanner.callbacks.get(kind)
-                if callback is not None or kind in kept:
-                    token = Token(kind, value, pos, line, pos - line_start + 1, end_line,
-                                  end_pos - end_start + 1, end_pos)
-                    if callback is not None:
-                        token = callback(token)
-                        kind = token.type
+                if callback is not None:
+                    key = (id(scanner), kind, value)
+                    called = told.get(key)
+                    if called is None:
+                        called = told[key] = _called(callback, kind, value)
+                    kind, value = called
+                if kind in kept:  # lark's Token, made without its constructor's layers
+                    token = new_token(Token, value)
+                    token.type, token.value, token.start_pos, token.end_pos = \
+                        kind, value, pos, end_pos
+                    token.line, token.column, token.end_line, token.end_column = \
+                        line, pos - line_start + 1, end_line, end_pos - end_start + 1
                 if kind in (accepted.get(state) or lexers.accepts(state)) or scanner is not root:
                     break
                 scanner, token = lexers.scanner(state), None
@@ -270,10 +310,24 @@ def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset
             if rule.unit:  # `?a: b`: the value and its extent stay, only the state changes
                 state_stack[-1] = actions.units(state_stack[-2], state_stack[-1], kind)
                 continue
-            node, span = _reduce(rule, values, extents, methods, path)
+            count = rule.size
+            if count:
+                raw, spans = values[-count:], extents[-count:]
+                del values[-count:], extents[-count:], state_stack[-count:]
+            else:
+                raw, spans = [], []
+            if rule.fast and None not in spans:  # most reductions: a node over located text
+                first, last = spans[0], spans[-1]
+                picks = rule.picks
+                node = methods[rule.name](
+                    Span(path, first[0], first[1], last[3], last[4]),
+                    raw if len(picks) == count else [raw[index] for index in picks])
+                span = (first[0], first[1], first[2], last[3], last[4], last[5],
+                        (max(map(_height, spans)) if count > 1 else first[6]) + 1)
+            else:
+                node, span = _reduce(rule, raw, spans, methods, path)
             if rule.statement and span is not None and span[6] >= max_depth:
                 deep = Deep(span[0], span[1], span[2], span[5])
-            del state_stack[len(state_stack) - rule.size:]
             state_stack.append(gotos[state_stack[-1]][rule.origin])
             values.append(node)
             extents.append(span)
@@ -283,28 +337,23 @@ def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset
                 return Reduced(node.children if isinstance(node, Tree) else list(node))
 
 
-def _reduce(rule: _Rule, values: list[Any], extents: list[_Extent | None],
+def _reduce(rule: _Rule, raw: list[Any], spans: list[_Extent | None],
             methods: dict[str, Callable[[Span, list[Any]], Any]],
             path: str) -> tuple[Any, _Extent | None]:
-    """Pop one rule's children off the stacks; its node and extent."""
+    """One rule's node and extent from the children popped off the stacks, in every case
+    (a ``_rule`` spliced, a ``?rule`` passing its child through, children covering no text);
+    the loop in `reduce` makes the common node itself."""
     size = rule.size
-    if size == 1:
-        raw = [values.pop()]
-        spans = [extents.pop()]
-    elif size:
-        raw = values[-size:]
-        spans = extents[-size:]
-        del values[-size:]
-        del extents[-size:]
+    located = [span for span in spans if span is not None]
+    first, last = (located[0], located[-1]) if located else (None, None)
+    height = max([span[6] for span in located], default=0)
+    picks = rule.picks
+    if picks is None:
+        children = rule.keep(raw)
+    elif len(picks) == size:
+        children = raw
     else:
-        raw, spans = [], []
-    if not spans or None in spans:
-        located = [span for span in spans if span is not None]
-        first, last = (located[0], located[-1]) if located else (None, None)
-    else:
-        first, last = spans[0], spans[-1]
-    height = max([span[6] for span in spans if span is not None], default=0)
-    children = rule.keep(raw)
+        children = [raw[index] for index in picks]
     if rule.kind == "splice":
         extent = None if first is None or last is None else \
             (first[0], first[1], first[2], last[3], last[4], last[5], height)
