@@ -185,9 +185,16 @@ class _Linearizer:
             operands.append((1.0 if node.op == "+" else -1.0, node.right))
             node = node.left
         out = dict(self.visit(node))
+        variables = self.variables
         for sign, operand in reversed(operands):
-            for k, v in self.visit(operand).items():
-                out[k] = out.get(k, 0.0) + sign * v
+            # a number or an input, most terms of a long sum, added without a form of its own
+            if type(operand) is m.Num:
+                out[""] = out.get("", 0.0) + sign * operand.value
+            elif type(operand) is m.Name and operand.name in variables:
+                out[operand.name] = out.get(operand.name, 0.0) + sign * 1.0
+            else:
+                for k, v in self.visit(operand).items():
+                    out[k] = out.get(k, 0.0) + sign * v
         return out
 
     def binary(self, e: m.Binary) -> _Form:
