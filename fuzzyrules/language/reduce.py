@@ -280,15 +280,17 @@ def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset
                     if called is None:
                         called = told[key] = _called(callback, kind, value)
                     kind, value = called
+                if scanner is root and kind not in (accepted.get(state)
+                                                    or lexers.accepts(state)):
+                    scanner = lexers.scanner(state)
+                    continue
                 if kind in kept:  # lark's Token, made without its constructor's layers
                     token = new_token(Token, value)
                     token.type, token.value, token.start_pos, token.end_pos = \
                         kind, value, pos, end_pos
                     token.line, token.column, token.end_line, token.end_column = \
                         line, pos - line_start + 1, end_line, end_pos - end_start + 1
-                if kind in (accepted.get(state) or lexers.accepts(state)) or scanner is not root:
-                    break
-                scanner, token = lexers.scanner(state), None
+                break
             extent = (line, pos - line_start + 1, pos, end_line, end_pos - end_start + 1,
                       end_pos, 0)
             pos, line, line_start = end_pos, end_line, end_start
@@ -310,10 +312,10 @@ def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset
             if rule.unit:  # `?a: b`: the value and its extent stay, only the state changes
                 state_stack[-1] = actions.units(state_stack[-2], state_stack[-1], kind)
                 continue
-            count = rule.size
-            if count:
-                raw, spans = values[-count:], extents[-count:]
-                del values[-count:], extents[-count:], state_stack[-count:]
+            arity = rule.size
+            if arity:
+                raw, spans = values[-arity:], extents[-arity:]
+                del values[-arity:], extents[-arity:], state_stack[-arity:]
             else:
                 raw, spans = [], []
             if rule.fast and None not in spans:  # most reductions: a node over located text
@@ -321,9 +323,9 @@ def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset
                 picks = rule.picks
                 node = methods[rule.name](
                     Span(path, first[0], first[1], last[3], last[4]),
-                    raw if len(picks) == count else [raw[index] for index in picks])
+                    raw if len(picks) == arity else [raw[index] for index in picks])
                 span = (first[0], first[1], first[2], last[3], last[4], last[5],
-                        (max(map(_height, spans)) if count > 1 else first[6]) + 1)
+                        (max(map(_height, spans)) if arity > 1 else first[6]) + 1)
             else:
                 node, span = _reduce(rule, raw, spans, methods, path)
             if rule.statement and span is not None and span[6] >= max_depth:
