@@ -240,7 +240,7 @@ def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset
     tree deeper than ``max_depth`` is noticed."""
     actions, lexers = _tables(lark, statements)
     methods = {rule.name: build(rule.name) for rule in actions.rules.values()}
-    gotos = actions.gotos
+    gotos, chains = actions.gotos, actions.chains
     root, newlines, ignore, accepted = lexers.root, lexers.newlines, lexers.ignore, lexers.accepted
     root_match = root.patterns[0].match if len(root.patterns) == 1 else \
         functools.partial(_match, root)
@@ -310,7 +310,9 @@ def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset
                 extents.append(extent)
                 break
             if rule.unit:  # `?a: b`: the value and its extent stay, only the state changes
-                state_stack[-1] = actions.units(state_stack[-2], state_stack[-1], kind)
+                below, top = state_stack[-2], state_stack[-1]
+                found = chains.get((below, top, kind))
+                state_stack[-1] = found if found is not None else actions.units(below, top, kind)
                 continue
             arity = rule.size
             if arity:
