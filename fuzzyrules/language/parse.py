@@ -476,21 +476,18 @@ class _Builder:
     def pos(self, span: Span, c: list[Any]) -> m.Unary:
         return m.Unary("+", c[0], span)
 
-    def _binary(self, op: str, span: Span, c: list[Any]) -> m.Binary:
-        return m.Binary(op, c[0], c[1], span)  # type: ignore[arg-type]
-
+    # one constructor call each: a long sum makes one of these per term
     def add(self, span: Span, c: list[Any]) -> m.Binary:
-        return self._binary("+", span, c)
+        return m.Binary("+", c[0], c[1], span)
 
     def sub(self, span: Span, c: list[Any]) -> m.Binary:
-        return self._binary("-", span, c)
+        return m.Binary("-", c[0], c[1], span)
 
     def mul(self, span: Span, c: list[Any]) -> m.Binary:
-        return self._binary("*", span, c)
+        return m.Binary("*", c[0], c[1], span)
 
     def div(self, span: Span, c: list[Any]) -> m.Binary:
-        return self._binary("/", span, c)
+        return m.Binary("/", c[0], c[1], span)
 
     def pow(self, span: Span, c: list[Any]) -> m.Binary:
-        return self._binary("^", span, c)
-
+        return m.Binary("^", c[0], c[1], span)

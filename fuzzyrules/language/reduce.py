@@ -291,12 +291,13 @@ def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset
                     token.line, token.column, token.end_line, token.end_column = \
                         line, pos - line_start + 1, end_line, end_pos - end_start + 1
                 break
+            if kind in ignore:
+                pos, line, line_start = end_pos, end_line, end_start
+                kind, token = "$END", None
+                continue
             extent = (line, pos - line_start + 1, pos, end_line, end_pos - end_start + 1,
                       end_pos, 0)
             pos, line, line_start = end_pos, end_line, end_start
-            if kind in ignore:
-                kind, token = "$END", None
-                continue
             break
         while True:
             rule = actions[state_stack[-1]].get(kind)
