@@ -86,6 +86,22 @@ class _Rule:
 
 
 _height = operator.itemgetter(6)
+_new = object.__new__
+_SET_PATH, _SET_LINE, _SET_COLUMN, _SET_END_LINE, _SET_END_COLUMN = (
+    Span.__dict__[name].__set__ for name in ("path", "line", "column", "end_line", "end_column"))
+
+
+def _span(path: str, line: int, column: int, end_line: int, end_column: int) -> Span:
+    """``Span(path, line, column, end_line, end_column)`` at half the cost: its slots filled
+    directly, not through the frozen dataclass's ``__init__`` (one a node, so a tenth of a
+    long file's parse)."""
+    span = _new(Span)
+    _SET_PATH(span, path)
+    _SET_LINE(span, line)
+    _SET_COLUMN(span, column)
+    _SET_END_LINE(span, end_line)
+    _SET_END_COLUMN(span, end_column)
+    return span
 
 
 def _identity(children: list[Any]) -> list[Any]:
@@ -246,7 +262,7 @@ def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset
         functools.partial(_match, root)
     kept = _kept_terminals(lark)
     told: dict[tuple[int, str, str], tuple[str, str]] = {}  # a callback's answers, this text
-    new_token = str.__new__
+    new_token, make_span = str.__new__, _span
     table = lark.parser.parser.parser.parse_table
     end = table.end_states["start"]
     state_stack = [table.start_states["start"]]
@@ -325,7 +341,7 @@ def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset
                 first, last = spans[0], spans[-1]
                 picks = rule.picks
                 node = methods[rule.name](
-                    Span(path, first[0], first[1], last[3], last[4]),
+                    make_span(path, first[0], first[1], last[3], last[4]),
                     raw if len(picks) == arity else [raw[index] for index in picks])
                 span = (first[0], first[1], first[2], last[3], last[4], last[5],
                         (max(map(_height, spans)) if arity > 1 else first[6]) + 1)
