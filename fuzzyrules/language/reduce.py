@@ -93,8 +93,8 @@ _SET_PATH, _SET_LINE, _SET_COLUMN, _SET_END_LINE, _SET_END_COLUMN = (
 
 def _span(path: str, line: int, column: int, end_line: int, end_column: int) -> Span:
     """``Span(path, line, column, end_line, end_column)`` at half the cost: its slots filled
-    directly, not through the frozen dataclass's ``__init__`` (one a node, so a tenth of a
-    long file's parse)."""
+    directly, not through the frozen dataclass's ``__init__``. Every node has one, so on a
+    long file this was a tenth of the parse."""
     span = _new(Span)
     _SET_PATH(span, path)
     _SET_LINE(span, line)
