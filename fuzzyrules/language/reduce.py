@@ -20,6 +20,7 @@ and tree are what the diagnostics are made from.
 from __future__ import annotations
 
 import functools
+import operator
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -77,9 +78,30 @@ class _Rule:
     name: str
     kind: str  # "node", "expand" (a `?rule`: one child passes through), "splice" (a `_rule`)
     keep: Callable[[list[Any]], list[Any]]  # lark's child filter
+    picks: tuple[int, ...] | None  # the children kept, when that is all the filter does
     statement: bool
     origin: str
     unit: bool  # `?a: b`, one symbol kept as it is
+    fast: bool  # a node from children picked by position: the case `reduce` makes itself
+
+
+_height = operator.itemgetter(6)
+_new = object.__new__
+_SET_PATH, _SET_LINE, _SET_COLUMN, _SET_END_LINE, _SET_END_COLUMN = (
+    Span.__dict__[name].__set__ for name in ("path", "line", "column", "end_line", "end_column"))
+
+
+def _span(path: str, line: int, column: int, end_line: int, end_column: int) -> Span:
+    """``Span(path, line, column, end_line, end_column)`` at half the cost: its slots filled
+    directly, not through the frozen dataclass's ``__init__``. Every node has one, so on a
+    long file this was a tenth of the parse."""
+    span = _new(Span)
+    _SET_PATH(span, path)
+    _SET_LINE(span, line)
+    _SET_COLUMN(span, column)
+    _SET_END_LINE(span, end_line)
+    _SET_END_COLUMN(span, end_column)
+    return span
 
 
 def _identity(children: list[Any]) -> list[Any]:
@@ -99,10 +121,27 @@ def _rules(lark: Lark, statements: frozenset[str]) -> dict[Any, _Rule]:
         kind = "splice" if rule.origin.name.startswith("_") else \
             "expand" if options.expand1 and not rule.alias else "node"
         size = len(rule.expansion)
+        picks = _picks(rule, lark.options.maybe_placeholders)
         table[rule] = _Rule(size, name, kind, keep(_identity) if keep is not None else _identity,
-                            name in statements, rule.origin.name,
-                            kind == "expand" and size == 1 and keep is None)
+                            picks, name in statements, rule.origin.name,
+                            kind == "expand" and size == 1 and keep is None,
+                            kind == "node" and size > 0 and picks is not None)
     return table
+
+
+def _picks(rule: Any, placeholders: bool) -> tuple[int, ...] | None:
+    """The positions of the children lark's filter keeps, when it only drops tokens (no
+    ``_rule`` spliced in, no None for a missing ``[optional]``): a plain pick, cheaper than
+    the filter's loop. None when the filter does more."""
+    if placeholders and any(rule.options.empty_indices):
+        return None
+    picks = []
+    for index, symbol in enumerate(rule.expansion):
+        if not symbol.is_term and symbol.name.startswith("_"):
+            return None
+        if rule.options.keep_all_tokens or not (symbol.is_term and symbol.filter_out):
+            picks.append(index)
+    return tuple(picks)
 
 
 @dataclass(frozen=True)
@@ -202,6 +241,14 @@ def _match(scanner: _Scanner, text: str, pos: int) -> Any:
     return None
 
 
+def _called(callback: Callable[[Token], Token], kind: str, value: str) -> tuple[str, str]:
+    """What a lexer callback makes of a token: its terminal and text. lark's callbacks here
+    read only the token's text (a keyword told from a name, backquotes dropped), so within
+    one scanner the same text always gets the same answer, which is remembered."""
+    token = callback(Token(kind, value))
+    return token.type, token.value
+
+
 def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset[str],
            max_depth: int) -> Reduced | SyntaxProblem | Deep:
     """Parse ``text`` with ``lark``'s tables and lexers, building nodes with ``build``.
@@ -209,16 +256,19 @@ def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset
     tree deeper than ``max_depth`` is noticed."""
     actions, lexers = _tables(lark, statements)
     methods = {rule.name: build(rule.name) for rule in actions.rules.values()}
-    gotos = actions.gotos
+    gotos, chains = actions.gotos, actions.chains
     root, newlines, ignore, accepted = lexers.root, lexers.newlines, lexers.ignore, lexers.accepted
     root_match = root.patterns[0].match if len(root.patterns) == 1 else \
         functools.partial(_match, root)
     kept = _kept_terminals(lark)
+    told: dict[tuple[int, str, str], tuple[str, str]] = {}  # a callback's answers, this text
+    new_token, make_span = str.__new__, _span
     table = lark.parser.parser.parser.parse_table
     end = table.end_states["start"]
     state_stack = [table.start_states["start"]]
     values: list[Any] = []
-    extents: list[_Extent | None] = []
+    extents: list[Any] = []  # each an `_Extent` or None; the fast path reads them unchecked
+    span: _Extent | None
     deep: Deep | None = None
     pos, line, line_start, size = 0, 1, 0, len(text)
     while True:
@@ -240,21 +290,30 @@ def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset
                         end_start = pos + value.rindex("\n") + 1
                 end_pos = pos + len(value)
                 callback = scanner.callbacks.get(kind)
-                if callback is not None or kind in kept:
-                    token = Token(kind, value, pos, line, pos - line_start + 1, end_line,
-                                  end_pos - end_start + 1, end_pos)
-                    if callback is not None:
-                        token = callback(token)
-                        kind = token.type
-                if kind in (accepted.get(state) or lexers.accepts(state)) or scanner is not root:
-                    break
-                scanner, token = lexers.scanner(state), None
+                if callback is not None:
+                    key = (id(scanner), kind, value)
+                    called = told.get(key)
+                    if called is None:
+                        called = told[key] = _called(callback, kind, value)
+                    kind, value = called
+                if scanner is root and kind not in (accepted.get(state)
+                                                    or lexers.accepts(state)):
+                    scanner = lexers.scanner(state)
+                    continue
+                if kind in kept:  # lark's Token, made without its constructor's layers
+                    token = new_token(Token, value)
+                    token.type, token.value, token.start_pos, token.end_pos = \
+                        kind, value, pos, end_pos
+                    token.line, token.column, token.end_line, token.end_column = \
+                        line, pos - line_start + 1, end_line, end_pos - end_start + 1
+                break
+            if kind in ignore:
+                pos, line, line_start = end_pos, end_line, end_start
+                kind, token = "$END", None
+                continue
             extent = (line, pos - line_start + 1, pos, end_line, end_pos - end_start + 1,
                       end_pos, 0)
             pos, line, line_start = end_pos, end_line, end_start
-            if kind in ignore:
-                kind, token = "$END", None
-                continue
             break
         while True:
             rule = actions[state_stack[-1]].get(kind)
@@ -268,12 +327,28 @@ def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset
                 extents.append(extent)
                 break
             if rule.unit:  # `?a: b`: the value and its extent stay, only the state changes
-                state_stack[-1] = actions.units(state_stack[-2], state_stack[-1], kind)
+                below, top = state_stack[-2], state_stack[-1]
+                found = chains.get((below, top, kind))
+                state_stack[-1] = found if found is not None else actions.units(below, top, kind)
                 continue
-            node, span = _reduce(rule, values, extents, methods, path)
+            arity = rule.size
+            if arity:
+                raw, spans = values[-arity:], extents[-arity:]
+                del values[-arity:], extents[-arity:], state_stack[-arity:]
+            else:
+                raw, spans = [], []
+            if rule.fast and None not in spans:  # most reductions: a node over located text
+                first, last = spans[0], spans[-1]
+                picks = rule.picks
+                node = methods[rule.name](
+                    make_span(path, first[0], first[1], last[3], last[4]),
+                    raw if len(picks) == arity else [raw[index] for index in picks])
+                span = (first[0], first[1], first[2], last[3], last[4], last[5],
+                        (max(map(_height, spans)) if arity > 1 else first[6]) + 1)
+            else:
+                node, span = _reduce(rule, raw, spans, methods, path)
             if rule.statement and span is not None and span[6] >= max_depth:
                 deep = Deep(span[0], span[1], span[2], span[5])
-            del state_stack[len(state_stack) - rule.size:]
             state_stack.append(gotos[state_stack[-1]][rule.origin])
             values.append(node)
             extents.append(span)
@@ -283,28 +358,23 @@ def reduce(lark: Lark, text: str, path: str, build: Build, statements: frozenset
                 return Reduced(node.children if isinstance(node, Tree) else list(node))
 
 
-def _reduce(rule: _Rule, values: list[Any], extents: list[_Extent | None],
+def _reduce(rule: _Rule, raw: list[Any], spans: list[_Extent | None],
             methods: dict[str, Callable[[Span, list[Any]], Any]],
             path: str) -> tuple[Any, _Extent | None]:
-    """Pop one rule's children off the stacks; its node and extent."""
+    """One rule's node and extent from the children popped off the stacks, in every case
+    (a ``_rule`` spliced, a ``?rule`` passing its child through, children covering no text);
+    the loop in `reduce` makes the common node itself."""
     size = rule.size
-    if size == 1:
-        raw = [values.pop()]
-        spans = [extents.pop()]
-    elif size:
-        raw = values[-size:]
-        spans = extents[-size:]
-        del values[-size:]
-        del extents[-size:]
+    located = [span for span in spans if span is not None]
+    first, last = (located[0], located[-1]) if located else (None, None)
+    height = max([span[6] for span in located], default=0)
+    picks = rule.picks
+    if picks is None:
+        children = rule.keep(raw)
+    elif len(picks) == size:
+        children = raw
     else:
-        raw, spans = [], []
-    if not spans or None in spans:
-        located = [span for span in spans if span is not None]
-        first, last = (located[0], located[-1]) if located else (None, None)
-    else:
-        first, last = spans[0], spans[-1]
-    height = max([span[6] for span in spans if span is not None], default=0)
-    children = rule.keep(raw)
+        children = [raw[index] for index in picks]
     if rule.kind == "splice":
         extent = None if first is None or last is None else \
             (first[0], first[1], first[2], last[3], last[4], last[5], height)
