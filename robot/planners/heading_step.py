@@ -7,6 +7,7 @@ split modes, the lateral guard, obstacle memory, the step limit, the turn limit.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -56,21 +57,32 @@ def body_intrusion(obstacle: FloatArray, phi: float, expansion: float = 0.0) -> 
     The corridor is the body's width (the NAO's radius either side) around the line the
     robot walks, at each row's distance ahead; a cell outside it intrudes by nothing.
     """
-    return _intrusion(obstacle_reach(obstacle, expansion)[3:], phi)
+    reach = obstacle_reach(obstacle, expansion)[3:].tolist()
+    return np.array(list(_intrusion(reach, phi))).reshape(2, 5)
 
 
-def _intrusion(reach: FloatArray, phi: float) -> FloatArray:
-    """`body_intrusion` from the near rows' ``reach`` (2, 5), which depends on the view alone
-    and is computed once for every heading a decision tries."""
+# the near rows' geometry as plain floats: `_intrusion` runs for every heading a decision
+# tries, on ten numbers, where numpy's per-call cost is most of the work
+_AHEAD_ROWS = NEAR_AHEAD.tolist()
+_ROW_CELLS = [list(zip(m, left, right, w, strict=True)) for m, left, right, w in
+              zip(_MIDDLES.tolist(), NEAR_LEFT.tolist(), NEAR_RIGHT.tolist(), _WIDTHS.tolist(),
+                  strict=True)]
+_LOW, _HIGH = _OUTER[0].tolist(), _OUTER[1].tolist()
+
+
+def _intrusion(reach: list[list[float]], phi: float) -> Iterator[float]:
+    """`body_intrusion` of each near cell, row by row, from the near rows' ``reach`` (2, 5) as
+    lists, which depends on the view alone and is computed once for every heading a decision
+    tries."""
     # at most the outer cells' middles: a sharp turn walks (careful) little or not at all
-    # (ufuncs rather than np.clip, whose wrappers cost more than these ten numbers)
-    ahead = NEAR_AHEAD * np.tan(min(max(phi, -1.5), 1.5))
-    centre = np.minimum(np.maximum(ahead, _OUTER[0]), _OUTER[1])[:, None]
-    left_of_body = centre <= _MIDDLES
-    # the obstacle packed at the cell's far edge; the free part between it and the body
-    gap = np.where(left_of_body, NEAR_LEFT - (centre + NAO.radius),
-                   (centre - NAO.radius) - NEAR_RIGHT)
-    return np.asarray(np.maximum(0.0, reach - np.maximum(gap, 0.0)) / _WIDTHS)
+    tangent = float(np.tan(min(max(phi, -1.5), 1.5)))
+    for row, cells in enumerate(_ROW_CELLS):
+        centre = min(max(_AHEAD_ROWS[row] * tangent, _LOW[row]), _HIGH[row])
+        for (middle, left, right, width), r in zip(cells, reach[row], strict=True):
+            # the obstacle packed at the cell's far edge; the free part between it and the body
+            gap = left - (centre + NAO.radius) if centre <= middle \
+                else (centre - NAO.radius) - right
+            yield max(0.0, r - max(gap, 0.0)) / width
 
 
 def heading_cells(heading: fuzzyrules.Engine) -> BoolArray:
@@ -148,7 +160,8 @@ class HeadingStep:
             else obstacle_reach(o.grid.obstacle, o.grid.expansion)
         if self.memory is not None:
             self.memory.see(o.grid, o.x, o.y, o.yaw, view_reach)
-        reach = None if c.step_limit is None or view_reach is None else view_reach[3:]
+        reach = None if c.step_limit is None or view_reach is None \
+            else view_reach[3:].tolist()
         if self._unsafe(o, reach, phi):
             narrower = self._narrower_safe_heading(o, reach, phi)
             if narrower is None:
@@ -165,13 +178,13 @@ class HeadingStep:
             decision = Move(decision.forward, decision.left, turn)
         return decision
 
-    def _unsafe(self, o: Observation, reach: FloatArray | None, phi: float) -> bool:
+    def _unsafe(self, o: Observation, reach: list[list[float]] | None, phi: float) -> bool:
         """Whether a step along ``phi`` would reach an obstacle seen now (``reach``, the near
         rows' `obstacle_reach`) or remembered."""
         return self._blocked(reach, phi) or (self.memory is not None and not self.memory.safe(
             Move.towards(phi, self.step, careful=True), o.x, o.y, o.yaw))
 
-    def _narrower_safe_heading(self, o: Observation, reach: FloatArray | None,
+    def _narrower_safe_heading(self, o: Observation, reach: list[list[float]] | None,
                                phi: float) -> float | None:
         """The first heading from ``phi`` towards straight ahead, in steps of `NARROWING`,
         whose path is safe: a turn the body cannot make may still be made smaller (into a
@@ -183,7 +196,7 @@ class HeadingStep:
                 return float(heading)
         return None
 
-    def _blocked(self, reach: FloatArray | None, phi: float) -> bool:
+    def _blocked(self, reach: list[list[float]] | None, phi: float) -> bool:
         """Whether the body, stepping along ``phi``, would reach an obstacle: the two near rows
         of the cell it steps into and of its neighbours (the body spans three columns there).
 
@@ -191,9 +204,10 @@ class HeadingStep:
         width into the body's corridor. A cell beside the corridor may be obstacle up to where
         the corridor begins (`body_intrusion`): a door the body fits through is open even
         where its jambs reach into the cells either side of the robot's."""
-        if reach is None or self.config.step_limit is None:  # no step limit, no reach
+        limit = self.config.step_limit
+        if reach is None or limit is None:  # no step limit, no reach
             return False
-        return bool((_intrusion(reach, phi) > self.config.step_limit).any())
+        return any(share > limit for share in _intrusion(reach, phi))
 
     def _between_modes(self, normalised: FloatArray, phi: float) -> bool:
         """Whether ``phi`` steps into a poor cell while both sides offer good ones."""
