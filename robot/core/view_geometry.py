@@ -15,13 +15,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .arrays import BoolArray, FloatArray
+from .arrays import FloatArray
 from .grid import SHAPE, cell_bounds
 from .nao import CameraSpec
 from .scenario import Pose
 
 __all__ = ["Footprint", "camera_axes", "camera_pose", "cell_ground_points", "cell_widths",
-           "ground_footprint", "obstacle_edges", "obstacle_reach"]
+           "edge_points", "ground_footprint", "obstacle_edges", "obstacle_reach", "reach_rows"]
 
 
 @dataclass(frozen=True)
@@ -116,14 +116,47 @@ def cell_widths(spec: CameraSpec | None = None) -> FloatArray:
     return _floor(spec or CameraSpec())[1]
 
 
-def _from_left(obstacle: FloatArray) -> BoolArray:
-    """(5, 5) bool: each cell's obstacle lies against its left side (its left neighbour holds
+Rows = list[list[float]]
+"""A (5, 5) plane as plain floats, row by row: a decision's geometry works on 25 numbers,
+where a numpy call costs more than the arithmetic (`reach_rows`, `edge_points`)."""
+
+
+@functools.lru_cache(maxsize=8)
+def _floor_rows(spec: CameraSpec) -> tuple[Rows, Rows, list[float]]:
+    """`_floor` as floats: each cell's lateral and forward floor position, and each row's cell
+    width."""
+    centres, widths = _floor(spec)
+    return centres[:, :, 1].tolist(), centres[:, :, 0].tolist(), widths[:, 0].tolist()
+
+
+_DEFAULT = CameraSpec()
+
+
+def _from_left(row: list[float]) -> list[bool]:
+    """Each cell of a row: its obstacle lies against its left side (its left neighbour holds
     at least as much as its right; beyond the view's border lies what the border cell shows)."""
-    left = np.empty(obstacle.shape, dtype=bool)
-    np.greater_equal(obstacle[:, :-2], obstacle[:, 2:], out=left[:, 1:-1])
-    np.greater_equal(obstacle[:, 0], obstacle[:, 1], out=left[:, 0])
-    np.greater_equal(obstacle[:, -2], obstacle[:, -1], out=left[:, -1])
-    return left
+    return [row[0] >= row[1], *(row[c - 1] >= row[c + 1] for c in range(1, len(row) - 1)),
+            row[-2] >= row[-1]]
+
+
+def reach_rows(obstacle: Rows, expansion: float, spec: CameraSpec | None = None) -> Rows:
+    """`obstacle_reach` of the plane ``obstacle`` given as rows of floats, as rows of floats."""
+    out = []
+    for row, width in zip(obstacle, _floor_rows(spec or _DEFAULT)[2], strict=True):
+        grown, left, last = expansion * len(row) * width, _from_left(row), len(row) - 1
+        reached = []
+        for c, f in enumerate(row):
+            inner = 0.0  # the inner neighbour's drawn obstacle, where it continues this full one
+            if f >= 1.0:
+                if c < last and left[c + 1]:
+                    inner = row[c + 1] * width
+                if c and not left[c - 1] and not left[c]:
+                    inner = row[c - 1] * width
+            spill = grown - inner
+            r = f * width - (0.0 if spill < 0.0 else spill)  # conditionals: max() costs more
+            reached.append(0.0 if r < 0.0 else r)
+        out.append(reached)
+    return out
 
 
 def obstacle_reach(obstacle: FloatArray, expansion: float,
@@ -137,30 +170,31 @@ def obstacle_reach(obstacle: FloatArray, expansion: float,
     there, and only the rest here. Taken off, a wall's edge lies where the simulator put it to
     about a centimetre (tests/robot/sim/test_view_edges.py).
     """
-    widths = cell_widths(spec)
-    grown = expansion * len(widths) * widths
-    drawn = obstacle * widths
-    left = _from_left(obstacle)
-    full = obstacle >= 1.0
-    # the inner neighbour's drawn obstacle, where it continues this full cell's obstacle
-    inner = np.zeros_like(drawn)
-    inner[:, :-1] = np.where(full[:, :-1] & left[:, 1:], drawn[:, 1:], 0.0)
-    inner[:, 1:] = np.where(full[:, 1:] & ~left[:, :-1] & ~left[:, 1:], drawn[:, :-1],
-                            inner[:, 1:])
-    return np.asarray(np.maximum(drawn - np.maximum(grown - inner, 0.0), 0.0))
+    return np.array(reach_rows(obstacle.tolist(), expansion, spec))
 
 
-def obstacle_edges(obstacle: FloatArray, expansion: float, spec: CameraSpec | None = None,
-                   reach: FloatArray | None = None) -> FloatArray:
+def edge_points(obstacle: Rows, reach: Rows, threshold: float = -math.inf,
+                spec: CameraSpec | None = None) -> list[tuple[float, float]]:
+    """`obstacle_edges` of the cells whose obstacle is at least ``threshold``, row by row, from
+    the view's ``obstacle`` and its `reach_rows`."""
+    lateral, ahead, widths = _floor_rows(spec or _DEFAULT)
+    out = []
+    for r, row in enumerate(obstacle):
+        half, reached, left = widths[r] / 2, reach[r], _from_left(row)
+        for c, f in enumerate(row):
+            if f >= threshold:
+                m = lateral[r][c]
+                out.append((ahead[r][c], m + half - reached[c] if left[c]
+                            else m - half + reached[c]))
+    return out
+
+
+def obstacle_edges(obstacle: FloatArray, expansion: float,
+                   spec: CameraSpec | None = None) -> FloatArray:
     """(5, 5, 2) floor points (forward, left): per cell, the inner edge of its obstacle laid
     against the side whose neighbour holds more obstacle (the left on a tie), as a jamb fills
     a door's side cells from outside in; beyond the view's border lies what its border cell
-    shows. The expansion is taken off (`obstacle_reach`; ``reach`` is that of this view when
-    the caller has measured it already, so a decision measures its view once)."""
-    centres, widths = _floor(spec or CameraSpec())
-    lateral = centres[:, :, 1]
-    if reach is None:
-        reach = obstacle_reach(obstacle, expansion, spec)
-    edge = np.where(_from_left(obstacle), lateral + widths / 2 - reach,
-                    lateral - widths / 2 + reach)
-    return np.stack([centres[:, :, 0], edge], axis=-1)
+    shows. The expansion is taken off (`obstacle_reach`)."""
+    rows = obstacle.tolist()
+    points = edge_points(rows, reach_rows(rows, expansion, spec), spec=spec)
+    return np.array(points).reshape(*obstacle.shape, 2)

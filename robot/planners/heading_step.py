@@ -18,7 +18,7 @@ from ..core.arrays import BoolArray, FloatArray
 from ..core.grid import SHAPE
 from ..core.motion import STEP, Move
 from ..core.nao import NAO
-from ..core.view_geometry import cell_ground_points, obstacle_reach
+from ..core.view_geometry import Rows, cell_ground_points, reach_rows
 from .base import LateralGuard, Observation, goal_bearing
 from .config import MDPConfig
 from .memory import ObstacleMemory
@@ -57,7 +57,7 @@ def body_intrusion(obstacle: FloatArray, phi: float, expansion: float = 0.0) -> 
     The corridor is the body's width (the NAO's radius either side) around the line the
     robot walks, at each row's distance ahead; a cell outside it intrudes by nothing.
     """
-    reach = obstacle_reach(obstacle, expansion)[3:].tolist()
+    reach = reach_rows(obstacle.tolist(), expansion)[3:]
     return np.array(list(_intrusion(reach, phi))).reshape(2, 5)
 
 
@@ -70,19 +70,22 @@ _ROW_CELLS = [list(zip(m, left, right, w, strict=True)) for m, left, right, w in
 _LOW, _HIGH = _OUTER[0].tolist(), _OUTER[1].tolist()
 
 
-def _intrusion(reach: list[list[float]], phi: float) -> Iterator[float]:
+def _intrusion(reach: Rows, phi: float) -> Iterator[float]:
     """`body_intrusion` of each near cell, row by row, from the near rows' ``reach`` (2, 5) as
     lists, which depends on the view alone and is computed once for every heading a decision
     tries."""
     # at most the outer cells' middles: a sharp turn walks (careful) little or not at all
     tangent = float(np.tan(min(max(phi, -1.5), 1.5)))
     for row, cells in enumerate(_ROW_CELLS):
-        centre = min(max(_AHEAD_ROWS[row] * tangent, _LOW[row]), _HIGH[row])
+        ahead = _AHEAD_ROWS[row] * tangent
+        centre = _LOW[row] if _LOW[row] > ahead else ahead  # conditionals: min() costs more
+        centre = _HIGH[row] if _HIGH[row] < centre else centre
         for (middle, left, right, width), r in zip(cells, reach[row], strict=True):
             # the obstacle packed at the cell's far edge; the free part between it and the body
             gap = left - (centre + NAO.radius) if centre <= middle \
                 else (centre - NAO.radius) - right
-            yield max(0.0, r - max(gap, 0.0)) / width
+            share = r - (0.0 if gap < 0.0 else gap)
+            yield (share if share > 0.0 else 0.0) / width
 
 
 def heading_cells(heading: fuzzyrules.Engine) -> BoolArray:
@@ -157,11 +160,10 @@ class HeadingStep:
             phi = self.guard.limit(o.grid, phi)
         # the view's obstacle edges, measured once for the memory and every heading tried
         view_reach = None if c.step_limit is None and self.memory is None \
-            else obstacle_reach(o.grid.obstacle, o.grid.expansion)
+            else reach_rows(o.grid.obstacle.tolist(), o.grid.expansion)
         if self.memory is not None:
             self.memory.see(o.grid, o.x, o.y, o.yaw, view_reach)
-        reach = None if c.step_limit is None or view_reach is None \
-            else view_reach[3:].tolist()
+        reach = None if c.step_limit is None or view_reach is None else view_reach[3:]
         if self._unsafe(o, reach, phi):
             narrower = self._narrower_safe_heading(o, reach, phi)
             if narrower is None:
@@ -178,13 +180,13 @@ class HeadingStep:
             decision = Move(decision.forward, decision.left, turn)
         return decision
 
-    def _unsafe(self, o: Observation, reach: list[list[float]] | None, phi: float) -> bool:
+    def _unsafe(self, o: Observation, reach: Rows | None, phi: float) -> bool:
         """Whether a step along ``phi`` would reach an obstacle seen now (``reach``, the near
         rows' `obstacle_reach`) or remembered."""
         return self._blocked(reach, phi) or (self.memory is not None and not self.memory.safe(
             Move.towards(phi, self.step, careful=True), o.x, o.y, o.yaw))
 
-    def _narrower_safe_heading(self, o: Observation, reach: list[list[float]] | None,
+    def _narrower_safe_heading(self, o: Observation, reach: Rows | None,
                                phi: float) -> float | None:
         """The first heading from ``phi`` towards straight ahead, in steps of `NARROWING`,
         whose path is safe: a turn the body cannot make may still be made smaller (into a
@@ -196,7 +198,7 @@ class HeadingStep:
                 return float(heading)
         return None
 
-    def _blocked(self, reach: list[list[float]] | None, phi: float) -> bool:
+    def _blocked(self, reach: Rows | None, phi: float) -> bool:
         """Whether the body, stepping along ``phi``, would reach an obstacle: the two near rows
         of the cell it steps into and of its neighbours (the body spans three columns there).
 

@@ -22,7 +22,7 @@ from ..core.arrays import FloatArray
 from ..core.grid import ViewGrid
 from ..core.motion import Move
 from ..core.nao import NAO
-from ..core.view_geometry import cell_ground_points, obstacle_edges
+from ..core.view_geometry import Rows, cell_ground_points, edge_points, reach_rows
 
 __all__ = ["ObstacleMemory", "PathMemory"]
 
@@ -45,11 +45,13 @@ class ObstacleMemory:
         self._all = np.zeros((0, 2))
 
     def see(self, grid: ViewGrid, x: float, y: float, yaw: float,
-            reach: FloatArray | None = None) -> None:
+            reach: Rows | None = None) -> None:
         """Remember this view's obstacle cells (the inner edges of their obstacle); ``reach``
-        is the view's `obstacle_reach` when the caller has measured it already."""
-        obstacle = grid.obstacle
-        local = obstacle_edges(obstacle, grid.expansion, reach=reach)[obstacle >= self.threshold]
+        is the view's `reach_rows` when the caller has measured it already."""
+        obstacle = grid.obstacle.tolist()
+        if reach is None:
+            reach = reach_rows(obstacle, grid.expansion)
+        local = np.array(edge_points(obstacle, reach, self.threshold)).reshape(-1, 2)
         c, s = math.cos(yaw), math.sin(yaw)
         world = local @ np.array([[c, s], [-s, c]]) + np.array([x, y])
         self._points.append(world)
