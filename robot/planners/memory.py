@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core.arrays import FloatArray
-from ..core.grid import ViewGrid
+from ..core.grid import SHAPE, ViewGrid
 from ..core.motion import Move
 from ..core.nao import NAO
 from ..core.view_geometry import Rows, cell_ground_points, edge_points, reach_rows
@@ -87,23 +87,26 @@ class PathMemory:
     # the positions so far are the first `_count` rows; the array doubles when full
     _walked: FloatArray = field(default_factory=lambda: np.empty((64, 2)), repr=False)
     _count: int = field(default=0, repr=False)
-    _centres: FloatArray = field(default_factory=cell_ground_points, repr=False)
+    _centres: FloatArray = field(default_factory=lambda: cell_ground_points().reshape(-1, 2),
+                                 repr=False)  # (25, 2), the cells row by row
 
     def visited(self, x: float, y: float, yaw: float) -> FloatArray:
         """(5, 5) in [0, 1]: how near each cell of this view is to ground walked before;
         then this position joins the walked ground."""
-        out = np.zeros(self._centres.shape[:2])
-        walked = self._walked[:self._count]
-        if len(walked):
+        count = self._count
+        out = None
+        if count:
+            walked = self._walked[:count]
             walked = walked[np.hypot(walked[:, 0] - x, walked[:, 1] - y) >= self.radius]
-        if len(walked):
-            c, s = math.cos(yaw), math.sin(yaw)
-            cells = self._centres.reshape(-1, 2) @ np.array([[c, s], [-s, c]]) + (x, y)
-            nearest = np.min(np.hypot(*(cells[:, None, :] - walked[None]).transpose(2, 0, 1)),
-                             axis=1)
-            out = np.minimum(np.maximum(1 - nearest / self.radius, 0.0), 1.0).reshape(out.shape)
-        if self._count == len(self._walked):
+            if len(walked):
+                c, s = math.cos(yaw), math.sin(yaw)
+                cells = self._centres @ np.array([[c, s], [-s, c]]) + (x, y)
+                nearest = np.hypot(cells[:, 0, None] - walked[:, 0],
+                                   cells[:, 1, None] - walked[:, 1]).min(axis=1)
+                # a distance is never negative: 1 - nearest / radius is at most 1
+                out = np.maximum(1 - nearest / self.radius, 0.0).reshape(SHAPE)
+        if count == len(self._walked):
             self._walked = np.concatenate([self._walked, np.empty_like(self._walked)])
-        self._walked[self._count] = x, y
-        self._count += 1
-        return out
+        self._walked[count] = x, y
+        self._count = count + 1
+        return np.zeros(SHAPE) if out is None else out
