@@ -51,10 +51,13 @@ class ObstacleMemory:
         obstacle = grid.obstacle.tolist()
         if reach is None:
             reach = reach_rows(obstacle, grid.expansion)
-        local = np.array(edge_points(obstacle, reach, self.threshold)).reshape(-1, 2)
-        c, s = math.cos(yaw), math.sin(yaw)
-        world = local @ np.array([[c, s], [-s, c]]) + np.array([x, y])
-        self._points.append(world)
+        local = edge_points(obstacle, reach, self.threshold)
+        if local:
+            c, s = math.cos(yaw), math.sin(yaw)
+            self._points.append(np.array(local) @ np.array([[c, s], [-s, c]])
+                                + np.array([x, y]))
+        else:
+            self._points.append(np.zeros((0, 2)))
         while len(self._points) > self.frames:
             self._points.popleft()
         self._all = np.concatenate(list(self._points))
@@ -65,12 +68,13 @@ class ObstacleMemory:
         if not len(points) or not (decision.forward or decision.left):
             return True
         c, s = math.cos(yaw), math.sin(yaw)
-        ends = []  # the step's middle and end
+        ends_x, ends_y = [], []  # the step's middle and end
         for fraction in (0.5, 1.0):
             fx, fy = decision.forward * fraction, decision.left * fraction
-            ends.append((x + c * fx - s * fy, y + s * fx + c * fy))
-        gaps = points[:, None, :] - np.array(ends)
-        return bool(np.hypot(gaps[:, :, 0], gaps[:, :, 1]).min() >= self.clearance)
+            ends_x.append(x + c * fx - s * fy)
+            ends_y.append(y + s * fx + c * fy)
+        gaps = np.hypot(points[:, 0, None] - ends_x, points[:, 1, None] - ends_y)
+        return bool(gaps.min() >= self.clearance)
 
 
 @dataclass
