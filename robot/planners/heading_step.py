@@ -104,10 +104,10 @@ def normalise(values: FloatArray, mask: BoolArray) -> FloatArray:
 
     A flat neighbourhood gives every masked cell 1, so every heading rule fires equally.
     """
-    inside = values[mask]
-    low, high = float(inside.min()), float(inside.max())
+    inside = values[mask].tolist()  # a dozen numbers: plain floats are quicker than numpy
+    low, high = min(inside), max(inside)
     out = np.zeros_like(values)
-    out[mask] = (inside - low) / (high - low) if high > low else 1.0
+    out[mask] = [(v - low) / (high - low) for v in inside] if high > low else 1.0
     return out
 
 
@@ -140,9 +140,17 @@ class HeadingStep:
     guard: LateralGuard | None = field(init=False)
     memory: ObstacleMemory | None = field(init=False)
     turning: int = field(default=0, init=False)
+    # computed once: the masked cells left and right of the middle column (`_between_modes`),
+    # and which rules turn left (1) and right (-1) when their angles are constants
+    _sides: tuple[BoolArray, BoolArray] = field(init=False, repr=False)
+    _rules_on: dict[int, BoolArray] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         c = self.config
+        columns = np.arange(SHAPE[1])
+        self._sides = (self.mask & (columns < 2), self.mask & (columns > 2))
+        self._rules_on = {} if self.angles is None \
+            else {sign: np.sign(self.angles) == sign for sign in (1, -1)}
         self.guard = LateralGuard(steps=c.guard_steps) if c.guard_steps else None
         self.memory = ObstacleMemory(frames=c.memory_frames) if c.memory_frames else None
 
@@ -213,9 +221,8 @@ class HeadingStep:
 
     def _between_modes(self, normalised: FloatArray, phi: float) -> bool:
         """Whether ``phi`` steps into a poor cell while both sides offer good ones."""
-        left = normalised[:, :2][self.mask[:, :2]]
-        right = normalised[:, 3:][self.mask[:, 3:]]
-        good = min(left.max(initial=0.0), right.max(initial=0.0))
+        left, right = (normalised[side].tolist() for side in self._sides)
+        good = min(max([0.0, *left]), max([0.0, *right]))
         return bool(normalised[_next_cell(phi)] < 0.5 <= good)
 
     def _stronger_side(self, normalised: FloatArray, bearing: float, phi: float) -> float:
@@ -234,7 +241,8 @@ class HeadingStep:
             angles = np.array([float(a.consequents["phi"]) for a in fired])
         sides = {}
         for sign in (1, -1):
-            on_side = np.sign(angles) == sign
+            on_side = self._rules_on[sign] if self.angles is not None \
+                else np.sign(angles) == sign
             sides[sign] = [float(strengths[on_side].sum()),
                            float((strengths[on_side] * angles[on_side]).sum())]
         left, right = sides[1], sides[-1]
