@@ -60,9 +60,10 @@ class LateralGuard:
 
     def limit(self, grid: ViewGrid, heading: float) -> float:
         """``heading``, with turns towards a remembered lateral obstacle removed."""
-        near = grid.obstacle[self.first_row:]
-        self._left = self.steps if near[:, :2].max() > self.threshold else max(self._left - 1, 0)
-        self._right = self.steps if near[:, 3:].max() > self.threshold \
+        near = grid.obstacle[self.first_row:].tolist()  # a few numbers: plain floats are quicker
+        self._left = self.steps if max(v for row in near for v in row[:2]) > self.threshold \
+            else max(self._left - 1, 0)
+        self._right = self.steps if max(v for row in near for v in row[3:]) > self.threshold \
             else max(self._right - 1, 0)
         if heading > 0 and self._left and not self._right:
             return 0.0

@@ -10,6 +10,7 @@ authors' plain MDP step (`near_cells`).
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
@@ -62,6 +63,16 @@ class Progress:
         if self.held_at is None and self.stalled >= horizon:
             self.held_at = distance
         return 1.0 if self.held_at is not None else self.stalled / horizon
+
+
+@functools.lru_cache(maxsize=64)
+def _along_border(cell: tuple[int, int], search: int) -> tuple[tuple[int, int], ...]:
+    """The border cells at most ``search`` cells along the border from ``cell``, nearest
+    first (the nearer-right one first on a tie)."""
+    border = border_cells()
+    k = border.index(cell)
+    return tuple(c for c in sorted(border, key=lambda c: abs(border.index(c) - k))
+                 if abs(border.index(c) - k) <= search)
 
 
 @dataclass
@@ -121,11 +132,12 @@ class MDPPlanner:
         """What the reward file is given for ``grid``, by input name; ``target=False`` hides
         the target. A file that declares ``stalled`` gets how long the robot has made no
         progress, one that declares ``visited`` how near each cell is to ground walked before."""
-        # `stalled` as a plane like the others: inputs of one shape take the engine's
-        # quickest way in
-        extra = {name: value for name, value in (("stalled", np.full(SHAPE, self._stalled)),
-                                                 ("visited", self._visited))
-                 if self._wants(name)}
+        extra: dict[str, FloatArray] = {}
+        if self._wants("stalled"):
+            # a plane like the others: inputs of one shape take the engine's quickest way in
+            extra["stalled"] = np.full(SHAPE, self._stalled)
+        if self._wants("visited"):
+            extra["visited"] = self._visited
         return {"obstacle": grid.obstacle, "danger": grid.danger, "free": grid.free,
                 "target": grid.target if target else np.zeros(SHAPE), **extra}
 
@@ -160,12 +172,8 @@ class MDPPlanner:
         search = self.config.subtarget_search
         if not search:
             return cell
-        border = border_cells()
-        k = border.index(cell)
-        near = [c for c in sorted(border, key=lambda c: abs(border.index(c) - k))
-                if abs(border.index(c) - k) <= search]
         for floor in self._floors:
-            for candidate in near:
+            for candidate in _along_border(cell, search):
                 if rewards[candidate] > floor:
                     return candidate
         return cell
