@@ -12,8 +12,6 @@ import math
 from dataclasses import dataclass
 from typing import Protocol
 
-import numpy as np
-
 from ..core.angles import wrap_angle
 from ..core.grid import ViewGrid
 from ..core.motion import Move
@@ -78,7 +76,7 @@ def goal_bearing(o: Observation) -> float:
 
 
 def target_visible(grid: ViewGrid, threshold: float) -> bool:
-    return bool(np.max(grid.target) > threshold)
+    return bool(grid.target.max() > threshold)  # the method: np.max's wrapper costs more
 
 
 def _boundaries() -> list[float]:
