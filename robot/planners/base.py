@@ -12,8 +12,6 @@ import math
 from dataclasses import dataclass
 from typing import Protocol
 
-import numpy as np
-
 from ..core.angles import wrap_angle
 from ..core.grid import ViewGrid
 from ..core.motion import Move
@@ -60,9 +58,10 @@ class LateralGuard:
 
     def limit(self, grid: ViewGrid, heading: float) -> float:
         """``heading``, with turns towards a remembered lateral obstacle removed."""
-        near = grid.obstacle[self.first_row:]
-        self._left = self.steps if near[:, :2].max() > self.threshold else max(self._left - 1, 0)
-        self._right = self.steps if near[:, 3:].max() > self.threshold \
+        near = grid.obstacle[self.first_row:].tolist()  # a few numbers: plain floats are quicker
+        self._left = self.steps if max(v for row in near for v in row[:2]) > self.threshold \
+            else max(self._left - 1, 0)
+        self._right = self.steps if max(v for row in near for v in row[3:]) > self.threshold \
             else max(self._right - 1, 0)
         if heading > 0 and self._left and not self._right:
             return 0.0
@@ -77,7 +76,7 @@ def goal_bearing(o: Observation) -> float:
 
 
 def target_visible(grid: ViewGrid, threshold: float) -> bool:
-    return bool(np.max(grid.target) > threshold)
+    return bool(grid.target.max() > threshold)  # the method: np.max's wrapper costs more
 
 
 def _boundaries() -> list[float]:

@@ -7,6 +7,7 @@ split modes, the lateral guard, obstacle memory, the step limit, the turn limit.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -17,7 +18,7 @@ from ..core.arrays import BoolArray, FloatArray
 from ..core.grid import SHAPE
 from ..core.motion import STEP, Move
 from ..core.nao import NAO
-from ..core.view_geometry import cell_ground_points, obstacle_reach
+from ..core.view_geometry import Rows, cell_ground_points, reach_rows
 from .base import LateralGuard, Observation, goal_bearing
 from .config import MDPConfig
 from .memory import ObstacleMemory
@@ -56,21 +57,35 @@ def body_intrusion(obstacle: FloatArray, phi: float, expansion: float = 0.0) -> 
     The corridor is the body's width (the NAO's radius either side) around the line the
     robot walks, at each row's distance ahead; a cell outside it intrudes by nothing.
     """
-    return _intrusion(obstacle_reach(obstacle, expansion)[3:], phi)
+    reach = reach_rows(obstacle.tolist(), expansion)[3:]
+    return np.array(list(_intrusion(reach, phi))).reshape(2, 5)
 
 
-def _intrusion(reach: FloatArray, phi: float) -> FloatArray:
-    """`body_intrusion` from the near rows' ``reach`` (2, 5), which depends on the view alone
-    and is computed once for every heading a decision tries."""
+# the near rows' geometry as plain floats: `_intrusion` runs for every heading a decision
+# tries, on ten numbers, where numpy's per-call cost is most of the work
+_AHEAD_ROWS = NEAR_AHEAD.tolist()
+_ROW_CELLS = [list(zip(m, left, right, w, strict=True)) for m, left, right, w in
+              zip(_MIDDLES.tolist(), NEAR_LEFT.tolist(), NEAR_RIGHT.tolist(), _WIDTHS.tolist(),
+                  strict=True)]
+_LOW, _HIGH = _OUTER[0].tolist(), _OUTER[1].tolist()
+
+
+def _intrusion(reach: Rows, phi: float) -> Iterator[float]:
+    """`body_intrusion` of each near cell, row by row, from the near rows' ``reach`` (2, 5) as
+    lists, which depends on the view alone and is computed once for every heading a decision
+    tries."""
     # at most the outer cells' middles: a sharp turn walks (careful) little or not at all
-    # (ufuncs rather than np.clip, whose wrappers cost more than these ten numbers)
-    ahead = NEAR_AHEAD * np.tan(min(max(phi, -1.5), 1.5))
-    centre = np.minimum(np.maximum(ahead, _OUTER[0]), _OUTER[1])[:, None]
-    left_of_body = centre <= _MIDDLES
-    # the obstacle packed at the cell's far edge; the free part between it and the body
-    gap = np.where(left_of_body, NEAR_LEFT - (centre + NAO.radius),
-                   (centre - NAO.radius) - NEAR_RIGHT)
-    return np.asarray(np.maximum(0.0, reach - np.maximum(gap, 0.0)) / _WIDTHS)
+    tangent = float(np.tan(min(max(phi, -1.5), 1.5)))
+    for row, cells in enumerate(_ROW_CELLS):
+        ahead = _AHEAD_ROWS[row] * tangent
+        centre = _LOW[row] if _LOW[row] > ahead else ahead  # conditionals: min() costs more
+        centre = _HIGH[row] if _HIGH[row] < centre else centre
+        for (middle, left, right, width), r in zip(cells, reach[row], strict=True):
+            # the obstacle packed at the cell's far edge; the free part between it and the body
+            gap = left - (centre + NAO.radius) if centre <= middle \
+                else (centre - NAO.radius) - right
+            share = r - (0.0 if gap < 0.0 else gap)
+            yield (share if share > 0.0 else 0.0) / width
 
 
 def heading_cells(heading: fuzzyrules.Engine) -> BoolArray:
@@ -89,10 +104,10 @@ def normalise(values: FloatArray, mask: BoolArray) -> FloatArray:
 
     A flat neighbourhood gives every masked cell 1, so every heading rule fires equally.
     """
-    inside = values[mask]
-    low, high = float(inside.min()), float(inside.max())
+    inside = values[mask].tolist()  # a dozen numbers: plain floats are quicker than numpy
+    low, high = min(inside), max(inside)
     out = np.zeros_like(values)
-    out[mask] = (inside - low) / (high - low) if high > low else 1.0
+    out[mask] = [(v - low) / (high - low) for v in inside] if high > low else 1.0
     return out
 
 
@@ -125,9 +140,17 @@ class HeadingStep:
     guard: LateralGuard | None = field(init=False)
     memory: ObstacleMemory | None = field(init=False)
     turning: int = field(default=0, init=False)
+    # computed once: the masked cells left and right of the middle column (`_between_modes`),
+    # and which rules turn left (1) and right (-1) when their angles are constants
+    _sides: tuple[BoolArray, BoolArray] = field(init=False, repr=False)
+    _rules_on: dict[int, BoolArray] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         c = self.config
+        columns = np.arange(SHAPE[1])
+        self._sides = (self.mask & (columns < 2), self.mask & (columns > 2))
+        self._rules_on = {} if self.angles is None \
+            else {sign: np.sign(self.angles) == sign for sign in (1, -1)}
         self.guard = LateralGuard(steps=c.guard_steps) if c.guard_steps else None
         self.memory = ObstacleMemory(frames=c.memory_frames) if c.memory_frames else None
 
@@ -145,7 +168,7 @@ class HeadingStep:
             phi = self.guard.limit(o.grid, phi)
         # the view's obstacle edges, measured once for the memory and every heading tried
         view_reach = None if c.step_limit is None and self.memory is None \
-            else obstacle_reach(o.grid.obstacle, o.grid.expansion)
+            else reach_rows(o.grid.obstacle.tolist(), o.grid.expansion)
         if self.memory is not None:
             self.memory.see(o.grid, o.x, o.y, o.yaw, view_reach)
         reach = None if c.step_limit is None or view_reach is None else view_reach[3:]
@@ -165,13 +188,13 @@ class HeadingStep:
             decision = Move(decision.forward, decision.left, turn)
         return decision
 
-    def _unsafe(self, o: Observation, reach: FloatArray | None, phi: float) -> bool:
+    def _unsafe(self, o: Observation, reach: Rows | None, phi: float) -> bool:
         """Whether a step along ``phi`` would reach an obstacle seen now (``reach``, the near
         rows' `obstacle_reach`) or remembered."""
         return self._blocked(reach, phi) or (self.memory is not None and not self.memory.safe(
             Move.towards(phi, self.step, careful=True), o.x, o.y, o.yaw))
 
-    def _narrower_safe_heading(self, o: Observation, reach: FloatArray | None,
+    def _narrower_safe_heading(self, o: Observation, reach: Rows | None,
                                phi: float) -> float | None:
         """The first heading from ``phi`` towards straight ahead, in steps of `NARROWING`,
         whose path is safe: a turn the body cannot make may still be made smaller (into a
@@ -183,7 +206,7 @@ class HeadingStep:
                 return float(heading)
         return None
 
-    def _blocked(self, reach: FloatArray | None, phi: float) -> bool:
+    def _blocked(self, reach: Rows | None, phi: float) -> bool:
         """Whether the body, stepping along ``phi``, would reach an obstacle: the two near rows
         of the cell it steps into and of its neighbours (the body spans three columns there).
 
@@ -191,15 +214,15 @@ class HeadingStep:
         width into the body's corridor. A cell beside the corridor may be obstacle up to where
         the corridor begins (`body_intrusion`): a door the body fits through is open even
         where its jambs reach into the cells either side of the robot's."""
-        if reach is None or self.config.step_limit is None:  # no step limit, no reach
+        limit = self.config.step_limit
+        if reach is None or limit is None:  # no step limit, no reach
             return False
-        return bool((_intrusion(reach, phi) > self.config.step_limit).any())
+        return any(share > limit for share in _intrusion(reach, phi))
 
     def _between_modes(self, normalised: FloatArray, phi: float) -> bool:
         """Whether ``phi`` steps into a poor cell while both sides offer good ones."""
-        left = normalised[:, :2][self.mask[:, :2]]
-        right = normalised[:, 3:][self.mask[:, 3:]]
-        good = min(left.max(initial=0.0), right.max(initial=0.0))
+        left, right = (normalised[side].tolist() for side in self._sides)
+        good = min(max([0.0, *left]), max([0.0, *right]))
         return bool(normalised[_next_cell(phi)] < 0.5 <= good)
 
     def _stronger_side(self, normalised: FloatArray, bearing: float, phi: float) -> float:
@@ -218,7 +241,8 @@ class HeadingStep:
             angles = np.array([float(a.consequents["phi"]) for a in fired])
         sides = {}
         for sign in (1, -1):
-            on_side = np.sign(angles) == sign
+            on_side = self._rules_on[sign] if self.angles is not None \
+                else np.sign(angles) == sign
             sides[sign] = [float(strengths[on_side].sum()),
                            float((strengths[on_side] * angles[on_side]).sum())]
         left, right = sides[1], sides[-1]
