@@ -265,6 +265,8 @@ def mode_filter(labels: ByteArray, size: int = 5) -> ByteArray:
     size = _check_odd(size, "mode_filter.size")
     if size == 1:
         return labels.copy()
+    if size <= _PACKED_SIZE:
+        return _packed_mode(labels, size)
     depth = cv2.CV_16U if size <= 255 else cv2.CV_32S  # holds size * size votes
     out = np.zeros(labels.shape, np.uint8)
     best = None
@@ -277,6 +279,32 @@ def mode_filter(labels: ByteArray, size: int = 5) -> ByteArray:
         np.copyto(out, k, where=votes > best)
         np.maximum(best, votes, out=best)
     return out
+
+
+_PACKED_SIZE = 5  # up to 5x5 windows, every tally of votes fits a table of 26**4 labels
+
+
+def _packed_mode(labels: ByteArray, size: int) -> ByteArray:
+    """The mode filter as one box filter: label k < UNKNOWN weighs base**k, so a window's sum
+    spells its votes in base ``size * size + 1`` (unknown gets the rest), and a table maps
+    each sum to the winning label. The sums stay below 2**24, exact in float32."""
+    weights, table = _mode_table(size)
+    sums = cv2.boxFilter(cv2.LUT(labels, weights), -1, (size, size), normalize=False,
+                         borderType=cv2.BORDER_REFLECT_101)
+    return table.take(np.asarray(sums).astype(np.int32))
+
+
+@functools.lru_cache(maxsize=4)
+def _mode_table(size: int) -> tuple[NDArray[np.float32], ByteArray]:
+    """(256,) float32 weight of each label byte and the label of every base-(n + 1) tally."""
+    votes = size * size
+    base = votes + 1
+    weights = np.zeros(256, np.float32)
+    weights[:UNKNOWN] = base ** np.arange(UNKNOWN)
+    tallies = np.arange(base ** UNKNOWN) // base ** np.arange(UNKNOWN)[:, None] % base
+    counts = np.vstack([tallies, votes - tallies.sum(axis=0)])  # (LABELS, sums)
+    table = np.argmax(counts, axis=0).astype(np.uint8)  # the first of equal maxima
+    return _frozen(weights), _frozen(table)
 
 
 def dilate(labels: ByteArray, iterations: int,
