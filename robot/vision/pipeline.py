@@ -11,6 +11,7 @@ layout (``cell_bounds``) lives in ``robot.core.grid`` and is re-exported here.
 from __future__ import annotations
 
 import functools
+import threading
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, TypeVar
@@ -212,11 +213,13 @@ class _Classifier:
     prototype's tag in their low bits, so one ``max`` over prototypes also names the winner
     (ties go to the earlier prototype). With at most 16 prototypes in [-255, 510]^3 the
     products, their sums and the bias are integers below 2**24, hence exact in float32 in any
-    order of summation. Each prototype's score is one cv2.transform (a 1x4 affine row), folded
-    with cv2.max: a BLAS matrix product would start its thread pool, which on a busy machine
-    costs ten times the product."""
+    order of summation. Scores come three prototypes at a time from one cv2.transform (a 3x4
+    affine matrix, OpenCV's fast 3-to-3 path; the last group repeats its final row, which
+    changes no maximum), folded with cv2.max, then over the three channels: a BLAS matrix
+    product would start its thread pool, which on a busy machine costs ten times the product,
+    and cv2.transform to more than three channels takes a slow generic path."""
 
-    rows: tuple[NDArray[np.float32], ...]  # n x (1, 4): [weights, bias] of each prototype
+    rows: tuple[NDArray[np.float32], ...]  # ceil(n / 3) x (3, 4): [weights, bias] per prototype
     lut: ByteArray  # (256,): low byte -> label; prototype k's tag is slots - 1 - k
 
     @classmethod
@@ -233,16 +236,37 @@ class _Classifier:
         labels[tags] = [LABELS.index(proto.label) for proto in prototypes]
         lut = labels[np.arange(256) % slots]  # indexed by the low byte of a packed score
         affine = np.hstack([2 * slots * q, bias[:, None]]).astype(np.float32)
-        return cls(tuple(_frozen(row[None, :]) for row in affine), _frozen(lut))
+        padded = affine[np.minimum(np.arange(-(-n // 3) * 3), n - 1)]
+        return cls(tuple(_frozen(padded[k:k + 3]) for k in range(0, len(padded), 3)),
+                   _frozen(lut))
 
     def __call__(self, rgb: ByteArray) -> ByteArray:
         h, w = rgb.shape[:2]
-        pixels = rgb.astype(np.float32)
-        scores = cv2.transform(pixels, self.rows[0])
-        for row in self.rows[1:]:
-            cv2.max(scores, cv2.transform(pixels, row), dst=scores)
+        pixels, triples, other = _scratch(rgb.shape)
+        np.copyto(pixels, rgb)
+        cv2.transform(pixels, self.rows[0], dst=triples)
+        for rows in self.rows[1:]:
+            cv2.max(triples, cv2.transform(pixels, rows, dst=other), dst=triples)
+        scores = cv2.extractChannel(triples, 0)
+        for channel in (1, 2):
+            cv2.max(scores, cv2.extractChannel(triples, channel), dst=scores)
         low_byte = scores.astype(np.int32).astype(np.uint8)
         return _bytes(cv2.LUT(low_byte, self.lut)).reshape(h, w)
+
+
+_SCRATCH = threading.local()
+
+
+def _scratch(shape: tuple[int, ...]) -> tuple[NDArray[np.float32], ...]:
+    """Three float32 images of ``shape``, kept per thread: allocating a frame's three fresh
+    3-channel float images (230 kB each at 160x120) costs the allocator more than the
+    classifier's arithmetic, as their pages go back to the system after every frame."""
+    buffers: dict[tuple[int, ...], tuple[NDArray[np.float32], ...]]
+    buffers = _SCRATCH.__dict__.setdefault("buffers", {})
+    if shape not in buffers:
+        buffers.clear()  # one frame size at a time
+        buffers[shape] = tuple(np.empty(shape, np.float32) for _ in range(3))
+    return buffers[shape]
 
 
 def segment(rgb: ByteArray, prototypes: Sequence[Prototype]) -> ByteArray:
