@@ -130,9 +130,13 @@ def yuyv_to_rgb(frame: ByteArray, method: str = "paper") -> ByteArray:
     if method != "paper":
         raise VisionError(f"unknown decoder {method!r}, expected one of {', '.join(DECODERS)}")
     h, w = frame.shape[:2]
-    chroma = cv2.extractChannel(frame, 1).reshape(h, w // 2, 2)  # one U, V per pixel pair
-    chroma = cv2.resize(chroma, (w, h), interpolation=cv2.INTER_NEAREST)
-    return _bytes(cv2.transform(cv2.merge([cv2.extractChannel(frame, 0), chroma]), _PAPER_DECODE))
+    yuv = np.empty((h, w // 2, 6), np.uint8)  # per pixel pair: Y0 U V Y1 U V
+    cv2.mixChannels([np.ascontiguousarray(frame).reshape(h, w // 2, 4)], [yuv], _PAIR_TO_YUV)
+    return _bytes(cv2.transform(yuv.reshape(h, w, 3), _PAPER_DECODE))
+
+
+# mixChannels' (from, to) pairs: a YUYV pixel pair Y0 U Y1 V -> two YUV pixels Y0 U V Y1 U V.
+_PAIR_TO_YUV = [0, 0, 1, 1, 3, 2, 2, 3, 1, 4, 3, 5]
 
 
 def rgb_to_yuyv(rgb: ByteArray, method: str = "bt601") -> ByteArray:
