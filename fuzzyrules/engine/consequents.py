@@ -18,7 +18,7 @@ from ..errors import InputError
 from .formulas import Formula, compile_formula
 from .mamdani import MamdaniOutput
 from .membership import FloatArray
-from .operators import DISJUNCTIONS, NormFn, hedge
+from .operators import DISJUNCTIONS, NormFn, apply_hedges
 from .tsukamoto import inverse
 
 if TYPE_CHECKING:
@@ -146,9 +146,7 @@ class Consequents:
         groups: dict[object, tuple[FloatArray, FloatArray | m.Term]] = {}
         z: FloatArray | m.Term
         for s in o.special:
-            w = strengths[s.rule] * s.weight
-            for name in reversed(s.hedges):
-                w = hedge(name).apply(w)
+            w = apply_hedges(s.hedges, strengths[s.rule] * s.weight)
             if o.aggregate is not None and s.key in groups:
                 previous, z = groups[s.key]
                 groups[s.key] = (o.aggregate(previous, w), z)
@@ -225,9 +223,7 @@ class Consequents:
             elif a.value is None and a.expr is None:
                 term = rb.output(a.output).term(a.term or "")
                 assert term is not None
-                w = degrees[r] * rule.weight
-                for name in reversed(a.hedges):
-                    w = hedge(name).apply(w)
+                w = apply_hedges(a.hedges, degrees[r] * rule.weight)
                 z = inverse(term.family, term.params, w)
             elif a.value is not None:
                 z = np.full(x.shape[1], a.value.constant)

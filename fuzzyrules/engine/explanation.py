@@ -11,7 +11,7 @@ import numpy as np
 
 from .. import model as m
 from .membership import FAMILIES, FloatArray
-from .operators import hedge
+from .operators import apply_hedges
 
 if TYPE_CHECKING:
     from ..rule_base import RuleBase
@@ -91,7 +91,6 @@ def proposition_degrees(rb: RuleBase, rule: m.Rule, block: FloatArray,
             term = rb.input(p.variable).term(p.term)
             assert term is not None  # resolve checked every reference
             mu = FAMILIES[term.family].membership(block[index[p.variable]], term.params)
-        for name in reversed(p.hedges):
-            mu = hedge(name).apply(mu)
+        mu = apply_hedges(p.hedges, mu)
         found.append((p, float(mu[0]) if not shape else np.reshape(mu, tuple(shape))))
     return tuple(found)

@@ -24,7 +24,7 @@ import numpy as np
 from .. import model as m
 from .defuzzifiers import DEFUZZIFIERS, Defuzzify, PointDefuzzify, grid, point_defuzzifier
 from .membership import FAMILIES, FloatArray
-from .operators import CONJUNCTIONS, DISJUNCTIONS, NormFn, hedge
+from .operators import CONJUNCTIONS, DISJUNCTIONS, NormFn, apply_hedges
 
 if TYPE_CHECKING:
     from ..rule_base import RuleBase
@@ -78,9 +78,7 @@ class MamdaniOutput:
         strengths: list[float] = []
         for c in self.conclusions:
             w: Any = degrees[c.rule] * c.weight  # a hedge gives a numpy scalar
-            for name in reversed(c.hedges):
-                w = hedge(name).apply(w)
-            strengths.append(float(w))
+            strengths.append(float(apply_hedges(c.hedges, w)))
         with contextlib.nullcontext() if self.quiet else \
                 np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             if self.grouped:
@@ -101,10 +99,7 @@ class MamdaniOutput:
         """(conclusions, points): each conclusion's weighted, hedged strength."""
         found = np.empty((len(self.conclusions), degrees.shape[1]))
         for k, c in enumerate(self.conclusions):
-            w = degrees[c.rule] * c.weight
-            for name in reversed(c.hedges):
-                w = hedge(name).apply(w)
-            found[k] = w
+            found[k] = apply_hedges(c.hedges, degrees[c.rule] * c.weight)
         return found
 
     def evaluate(self, degrees: FloatArray) -> FloatArray:

@@ -7,7 +7,7 @@ non-associative ones evaluate the same in both tools.
 from __future__ import annotations
 
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
@@ -17,8 +17,8 @@ import numpy.typing as npt
 
 from .membership import FloatArray
 
-__all__ = ["CONJUNCTIONS", "DISJUNCTIONS", "HEDGES", "Hedge", "Norm", "hedge", "power_hedge",
-           "power_hedge_exponent"]
+__all__ = ["CONJUNCTIONS", "DISJUNCTIONS", "HEDGES", "Hedge", "Norm", "apply_hedges", "hedge",
+           "power_hedge", "power_hedge_exponent"]
 
 HedgeFn = Callable[[FloatArray], FloatArray]
 NormFn = Callable[[FloatArray, FloatArray], FloatArray]
@@ -81,6 +81,13 @@ def hedge(name: str) -> Hedge:
     exponent = float(Fraction(int(found[1]), int(found[2] or 1)))
     return Hedge(name, lambda mu: np.power(mu, exponent), f"mu^{found[1]}"
                  + (f"/{found[2]}" if found[2] else ""), exponent=exponent)
+
+
+def apply_hedges(hedges: Sequence[str], mu: FloatArray) -> FloatArray:
+    """``mu`` under ``hedges`` as written (``very not``): the innermost, the last, first."""
+    for name in reversed(hedges):
+        mu = hedge(name).apply(mu)
+    return mu
 
 
 def power_hedge_exponent(name: str) -> Fraction | None:

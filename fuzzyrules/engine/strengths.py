@@ -17,7 +17,7 @@ import numpy as np
 
 from .. import model as m
 from .membership import FAMILIES, FloatArray
-from .operators import CONJUNCTIONS, DISJUNCTIONS, NormFn, hedge
+from .operators import CONJUNCTIONS, DISJUNCTIONS, NormFn, apply_hedges, hedge
 
 if TYPE_CHECKING:
     from ..rule_base import RuleBase
@@ -69,13 +69,8 @@ class _Read:
         """The hedged degree from the earlier rows of ``out`` (rules, points)."""
         total = np.zeros(out.shape[1])
         for rule, weight, hedges in self.conclusions:
-            w = out[rule] * weight
-            for name in reversed(hedges):
-                w = hedge(name).apply(w)
-            total = self.aggregate(total, w)
-        for name in reversed(self.hedges):
-            total = hedge(name).apply(total)
-        return total
+            total = self.aggregate(total, apply_hedges(hedges, out[rule] * weight))
+        return apply_hedges(self.hedges, total)
 
 
 def _propositions(a: m.Antecedent) -> Iterator[m.Proposition] | None:
@@ -176,10 +171,7 @@ class GaussianProductLayer:
                 for kernel, i, params, uses in self.factors:
                     degree = kernel(buffer[i], *params)
                     for hedges, rules in uses:
-                        mu = degree
-                        for name in reversed(hedges):
-                            mu = hedge(name).apply(mu)
-                        out[rules] *= mu
+                        out[rules] *= apply_hedges(hedges, degree)
         return out
 
     def point(self, x: list[float]) -> FloatArray:
@@ -288,10 +280,7 @@ class GeneralLayer:
                     uses[row] = family.kernel(block[i], *p)
         literals = uses[self.literal_use]
         for k, hedges in self.hedged:
-            mu = literals[k]
-            for name in reversed(hedges):
-                mu = hedge(name).apply(mu)
-            literals[k] = mu
+            literals[k] = apply_hedges(hedges, literals[k])
         return literals
 
     def _run(self, node: _Node, mu: FloatArray, ops: tuple[NormFn, NormFn], out: FloatArray
@@ -302,10 +291,7 @@ class GeneralLayer:
         if kind == "read":
             return arg.degree(out)
         if kind == "any":
-            one = np.ones(mu.shape[1])
-            for name in reversed(arg):
-                one = hedge(name).apply(one)
-            return one
+            return apply_hedges(arg, np.ones(mu.shape[1]))
         if kind == "not":
             return 1.0 - self._run(arg, mu, ops, out)
         fold = ops[0] if kind == "and" else ops[1]
