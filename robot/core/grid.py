@@ -11,6 +11,7 @@ from __future__ import annotations
 import functools
 from dataclasses import dataclass
 from itertools import pairwise
+from typing import NoReturn
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -47,18 +48,10 @@ class ViewGrid:
         if p.shape != expected:
             raise ValueError(f"ViewGrid: expected probabilities of shape {expected} "
                              f"[class, row, col], got {p.shape}")
-        if not np.isfinite(p).all():
-            raise ValueError("ViewGrid: probabilities must be finite, found NaN or infinity")
-        if (p < 0).any():
-            raise ValueError(f"ViewGrid: probabilities must be >= 0, found {p.min()!r}")
-        error = np.abs(p.sum(axis=0) - 1.0)
-        if (error > _TOLERANCE).any():
-            row, col = np.unravel_index(int(error.argmax()), SHAPE)
-            raise ValueError(f"ViewGrid: the class fractions of cell (row {row}, col {col}) "
-                             f"sum to {p[:, row, col].sum()!r}, expected 1")
-        if not 0.0 <= self.expansion <= 1.0:
-            raise ValueError(f"ViewGrid: expansion must be a share of the image width in "
-                             f"[0, 1], found {self.expansion!r}")
+        # one pass for a valid grid (NaN fails every comparison); `_refuse` says what is wrong
+        if not (p.min() >= 0.0 and np.abs(p.sum(axis=0) - 1.0).max() <= _TOLERANCE
+                and 0.0 <= self.expansion <= 1.0):
+            _refuse(p, self.expansion)
         p.setflags(write=False)
         object.__setattr__(self, "probabilities", p)
         object.__setattr__(self, "expansion", float(self.expansion))
@@ -114,6 +107,22 @@ class ViewGrid:
 
     def __hash__(self) -> int:
         return hash(self.probabilities.tobytes())
+
+
+def _refuse(p: FloatArray, expansion: float) -> NoReturn:
+    """Raise the error that says why ``p`` and ``expansion`` make no ViewGrid."""
+    if not np.isfinite(p).all():
+        raise ValueError("ViewGrid: probabilities must be finite, found NaN or infinity")
+    if (p < 0).any():
+        raise ValueError(f"ViewGrid: probabilities must be >= 0, found {p.min()!r}")
+    error = np.abs(p.sum(axis=0) - 1.0)
+    if (error > _TOLERANCE).any():
+        row, col = np.unravel_index(int(error.argmax()), SHAPE)
+        raise ValueError(f"ViewGrid: the class fractions of cell (row {row}, col {col}) "
+                         f"sum to {p[:, row, col].sum()!r}, expected 1")
+    # the fractions are valid, so the expansion is not
+    raise ValueError(f"ViewGrid: expansion must be a share of the image width in "
+                     f"[0, 1], found {expansion!r}")
 
 
 @dataclass(frozen=True)

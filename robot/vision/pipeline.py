@@ -125,10 +125,14 @@ def yuyv_to_rgb(frame: ByteArray, method: str = "paper") -> ByteArray:
     studio-range BT.601 decoder (``COLOR_YUV2RGB_YUYV``).
     """
     frame = _check_frame(frame)
+    if method not in DECODERS:
+        raise VisionError(f"unknown decoder {method!r}, expected one of {', '.join(DECODERS)}")
+    return _decode(frame, method)
+
+
+def _decode(frame: ByteArray, method: str) -> ByteArray:
     if method == "bt601":
         return _bytes(cv2.cvtColor(frame, cv2.COLOR_YUV2RGB_YUYV))
-    if method != "paper":
-        raise VisionError(f"unknown decoder {method!r}, expected one of {', '.join(DECODERS)}")
     h, w = frame.shape[:2]
     yuv = np.empty((h, w // 2, 6), np.uint8)  # per pixel pair: Y0 U V Y1 U V
     cv2.mixChannels([np.ascontiguousarray(frame).reshape(h, w // 2, 4)], [yuv], _PAIR_TO_YUV)
@@ -202,12 +206,19 @@ def low_pass(rgb: ByteArray, ksize: int = 3) -> ByteArray:
     The kernel is cv2.GaussianBlur's, applied with sepFilter2D: for frames this small,
     GaussianBlur's thread pool costs more than the filter.
     """
-    rgb = _check_image(rgb, 3, "an RGB image")
-    ksize = _check_odd(ksize, "low_pass.ksize")
+    return _low_pass(_check_image(rgb, 3, "an RGB image"), _check_odd(ksize, "low_pass.ksize"))
+
+
+def _low_pass(rgb: ByteArray, ksize: int) -> ByteArray:
     if ksize == 1:
         return rgb.copy()
-    kernel = cv2.getGaussianKernel(ksize, 0)
+    kernel = _gaussian_kernel(ksize)
     return _bytes(cv2.sepFilter2D(rgb, -1, kernel, kernel, borderType=cv2.BORDER_REFLECT_101))
+
+
+@functools.lru_cache(maxsize=4)
+def _gaussian_kernel(ksize: int) -> NDArray[np.float64]:
+    return _frozen(np.asarray(cv2.getGaussianKernel(ksize, 0), dtype=np.float64))
 
 
 @dataclass(frozen=True, eq=False)
@@ -273,6 +284,53 @@ def _scratch(shape: tuple[int, ...]) -> tuple[NDArray[np.float32], ...]:
     return buffers[shape]
 
 
+@dataclass(frozen=True, eq=False)
+class _ColourTable:
+    """A palette's label for every one of the 2**24 colours (16 MB), so that labelling a
+    frame is one lookup per pixel: a colour table, as robot-soccer vision on the NAO has long
+    segmented. It is filled by the palette's own `_Classifier`, 65,536 colours at a time
+    (about 0.1 s, once per palette), so its labels are the classifier's bit for bit. A pixel's
+    index is its bytes R, G, B, 0 read as one little-endian uint32, R + 256 G + 65536 B."""
+
+    labels: ByteArray  # (2**24,)
+
+    @classmethod
+    def of(cls, classify: _Classifier) -> _ColourTable:
+        labels = np.empty(1 << 24, np.uint8)
+        plane = np.empty((256, 256, 3), np.uint8)  # [G, R]: one blue level's colours
+        plane[:, :, 0] = np.arange(256, dtype=np.uint8)
+        plane[:, :, 1] = np.arange(256, dtype=np.uint8)[:, None]
+        for blue in range(256):
+            plane[:, :, 2] = blue
+            labels[blue << 16:(blue + 1) << 16] = classify(plane).reshape(-1)
+        return cls(_frozen(labels))
+
+    def __call__(self, rgb: ByteArray) -> ByteArray:
+        h, w = rgb.shape[:2]
+        rgba, index = _table_scratch((h, w))
+        cv2.cvtColor(rgb, cv2.COLOR_RGB2RGBA, dst=rgba)  # alpha 255: masked off below
+        np.bitwise_and(rgba.view(np.uint32).reshape(h, w), _RGB_BITS, out=index)
+        return self.labels.take(index)
+
+
+_RGB_BITS = np.uint32(0xFFFFFF)
+
+
+def _table_scratch(shape: tuple[int, int]) -> tuple[ByteArray, NDArray[np.uint32]]:
+    """A (H, W, 4) uint8 image and a (H, W) uint32 index, kept per thread (`_scratch`)."""
+    buffers: dict[tuple[int, int], tuple[ByteArray, NDArray[np.uint32]]]
+    buffers = _SCRATCH.__dict__.setdefault("table", {})
+    if shape not in buffers:
+        buffers.clear()
+        buffers[shape] = (np.empty((*shape, 4), np.uint8), np.empty(shape, np.uint32))
+    return buffers[shape]
+
+
+@functools.lru_cache(maxsize=2)
+def _colour_table(prototypes: tuple[Prototype, ...]) -> _ColourTable:
+    return _ColourTable.of(_classifier(prototypes))
+
+
 def segment(rgb: ByteArray, prototypes: Sequence[Prototype]) -> ByteArray:
     """Label each pixel by its nearest prototype (squared Euclidean distance in RGB, §2.3)."""
     return _classifier(tuple(prototypes))(_check_image(rgb, 3, "an RGB image"))
@@ -289,8 +347,10 @@ def mode_filter(labels: ByteArray, size: int = 5) -> ByteArray:
     Ties go to the label listed first in LABELS (obstacle, danger, free, target, unknown):
     the cautious reading wins.
     """
-    labels = _check_labels(labels)
-    size = _check_odd(size, "mode_filter.size")
+    return _mode_filter(_check_labels(labels), _check_odd(size, "mode_filter.size"))
+
+
+def _mode_filter(labels: ByteArray, size: int) -> ByteArray:
     if size == 1:
         return labels.copy()
     if size <= _PACKED_SIZE:
@@ -315,19 +375,19 @@ _PACKED_SIZE = 5  # up to 5x5 windows, every tally of votes fits a table of 26**
 def _packed_mode(labels: ByteArray, size: int) -> ByteArray:
     """The mode filter as one box filter: label k < UNKNOWN weighs base**k, so a window's sum
     spells its votes in base ``size * size + 1`` (unknown gets the rest), and a table maps
-    each sum to the winning label. The sums stay below 2**24, exact in float32."""
+    each sum to the winning label. The weights fit uint16 and the sums int32, exactly."""
     weights, table = _mode_table(size)
-    sums = cv2.boxFilter(cv2.LUT(labels, weights), -1, (size, size), normalize=False,
+    sums = cv2.boxFilter(cv2.LUT(labels, weights), cv2.CV_32S, (size, size), normalize=False,
                          borderType=cv2.BORDER_REFLECT_101)
-    return table.take(np.asarray(sums).astype(np.int32))
+    return table.take(np.asarray(sums, dtype=np.int32))
 
 
 @functools.lru_cache(maxsize=4)
-def _mode_table(size: int) -> tuple[NDArray[np.float32], ByteArray]:
-    """(256,) float32 weight of each label byte and the label of every base-(n + 1) tally."""
+def _mode_table(size: int) -> tuple[NDArray[np.uint16], ByteArray]:
+    """(256,) uint16 weight of each label byte and the label of every base-(n + 1) tally."""
     votes = size * size
     base = votes + 1
-    weights = np.zeros(256, np.float32)
+    weights = np.zeros(256, np.uint16)
     weights[:UNKNOWN] = base ** np.arange(UNKNOWN)
     tallies = np.arange(base ** UNKNOWN) // base ** np.arange(UNKNOWN)[:, None] % base
     counts = np.vstack([tallies, votes - tallies.sum(axis=0)])  # (LABELS, sums)
@@ -348,15 +408,40 @@ def dilate(labels: ByteArray, iterations: int,
     for name in classes:
         if name not in ("obstacle", "danger"):
             raise VisionError(f"dilate: can grow obstacle or danger, found {name!r}")
-    out = labels.copy()
-    if iterations == 0:
-        return out
-    kernel = cv2.getStructuringElement(cv2.MORPH_RECT, (2 * iterations + 1,) * 2)
+    return _dilate(labels, iterations, tuple(classes))
+
+
+def _dilate(labels: ByteArray, iterations: int, classes: tuple[str, ...]) -> ByteArray:
+    """`dilate` in byte operations (OpenCV's comparisons cost a third of a lookup table's):
+    eroding "not k" gives 0 within ``iterations`` of a pixel of class k (dilating k,
+    inverted); OR-ing in 255 where the label may not become k (k or below, or the target)
+    and k elsewhere leaves k just where k grows, 255 elsewhere, and the minimum with the
+    labels writes it (a label k grows over is above k)."""
+    if iterations == 0 or not classes:
+        return labels.copy()
+    square = _square(iterations)
     target = CLASSES.index("target")
+    kept = _compare(labels, target, cv2.CMP_EQ)  # 255 on the target
+    out = labels
     for k in sorted({CLASSES.index(name) for name in classes}, reverse=True):
-        grown = cv2.dilate((labels == k).view(np.uint8), kernel).view(bool)
-        np.copyto(out, k, where=grown & (labels > k) & (labels != target))
+        outside = cv2.erode(_compare(labels, k, cv2.CMP_NE), square)  # 0 near a k pixel
+        stays = cv2.bitwise_or(_compare(labels, k, cv2.CMP_LE), kept)
+        written = _bytes(cv2.bitwise_or(outside, stays))
+        if k:
+            np.bitwise_or(written, k, out=written)
+        out = _bytes(cv2.min(out, written))
     return out
+
+
+def _compare(image: ByteArray, value: int, op: int) -> ByteArray:
+    """255 where ``image op value`` holds, else 0 (OpenCV's stubs take only arrays there)."""
+    return _bytes(cv2.compare(image, value, op))  # type: ignore[call-overload]
+
+
+@functools.lru_cache(maxsize=8)
+def _square(iterations: int) -> ByteArray:
+    """The one square element equal to ``iterations`` 3x3 dilations."""
+    return _frozen(_bytes(cv2.getStructuringElement(cv2.MORPH_RECT, (2 * iterations + 1,) * 2)))
 
 
 def view_grid(labels: ByteArray, bounds: CellBounds, expansion: int = 0) -> ViewGrid:
@@ -370,6 +455,10 @@ def view_grid(labels: ByteArray, bounds: CellBounds, expansion: int = 0) -> View
     if labels.shape != (bounds.height, bounds.width):
         raise VisionError(f"view_grid: labels of shape {labels.shape} do not fit cells for "
                           f"{bounds.width}x{bounds.height} pixels")
+    return _view_grid(labels, bounds, expansion)
+
+
+def _view_grid(labels: ByteArray, bounds: CellBounds, expansion: int) -> ViewGrid:
     bins = SHAPE[0] * SHAPE[1] * len(LABELS)
     codes = cv2.add(_cell_codes(bounds), labels)  # 5 * cell + label
     counts = cv2.calcHist([codes], [0], None, [bins], [0, bins]).reshape(*SHAPE, len(LABELS))
@@ -408,13 +497,21 @@ class VisionPipeline:
     """Camera frame -> ViewGrid with one VisionConfig (by default the packaged vision.yaml)."""
 
     config: VisionConfig = field(default_factory=load_vision_config)
-    _classify: _Classifier = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.config, VisionConfig):
             raise VisionError(f"VisionPipeline: expected a VisionConfig, "
                               f"got {type(self.config).__name__}")
-        object.__setattr__(self, "_classify", _classifier(self.config.prototypes))
+        _classifier(self.config.prototypes)  # a bad palette is refused here, not per frame
+
+    def __getstate__(self) -> dict[str, object]:
+        # a pickled pipeline (sent to a worker) leaves its 16 MB colour table behind
+        return {k: v for k, v in self.__dict__.items() if k != "_classify"}
+
+    @functools.cached_property
+    def _classify(self) -> _ColourTable:
+        """The palette's colour table, filled on the first frame (segment's labels exactly)."""
+        return _colour_table(self.config.prototypes)
 
     def process(self, frame: ByteArray) -> ViewGrid:
         """The view grid of one YUYV frame (H, W, 2)."""
@@ -430,11 +527,12 @@ class VisionPipeline:
         if h < 5 or w < 5:
             raise VisionError(f"expected a frame of at least 5x5 pixels at the working "
                               f"resolution, got {w}x{h}")
-        rgb = yuyv_to_rgb(frame, cfg.decoder)
-        blurred = low_pass(rgb, cfg.blur_ksize)
+        # the configuration was checked when it was made: the stages run unchecked
+        rgb = _decode(frame, cfg.decoder)
+        blurred = _low_pass(rgb, cfg.blur_ksize)
         labels = self._classify(blurred)
-        filtered = mode_filter(labels, cfg.mode_size)
+        filtered = _mode_filter(labels, cfg.mode_size)
         grown = cfg.dilation_at(w)
-        expanded = dilate(filtered, grown, cfg.dilate_classes)
+        expanded = _dilate(filtered, grown, cfg.dilate_classes)
         return VisionStages(rgb, blurred, labels, filtered, expanded,
-                            view_grid(expanded, cell_bounds(w, h), grown))
+                            _view_grid(expanded, cell_bounds(w, h), grown))

@@ -31,6 +31,7 @@ from robot.vision import (
     view_grid,
     yuyv_to_rgb,
 )
+from robot.vision import pipeline as pipeline_module
 
 OBSTACLE, DANGER, FREE, TARGET = range(4)
 RED, YELLOW, GREEN, BLUE = (255, 0, 0), (255, 255, 0), (0, 255, 0), (0, 0, 255)
@@ -241,6 +242,21 @@ def test_exact_ties_go_to_the_prototype_listed_first():
     assert (segment(grey, greens_first) == FREE).all()
     light_grey = flat((180, 180, 180), 2, 1)  # as far from yellow as from cyan and magenta
     assert (segment(light_grey, CONFIG.prototypes) == DANGER).all()
+
+
+@pytest.mark.parametrize("greens_first", [False, True])
+def test_the_pipeline_labels_each_pixel_by_its_nearest_prototype(greens_first):
+    # the pipeline looks labels up in a colour table filled from the palette: the same labels
+    # as the brute-force nearest prototype, exact ties (grey 100, light grey 180) included
+    prototypes = sorted(CONFIG.prototypes, key=lambda p: greens_first and p.name != "green")
+    frame = np.random.default_rng(5).integers(0, 256, (120, 160, 2)).astype(np.uint8)
+    stages = pipeline(prototypes=tuple(prototypes)).process_stages(frame)
+    np.testing.assert_array_equal(stages.labels, _nearest(stages.blurred, prototypes))
+    colours = np.random.default_rng(6).integers(0, 256, (1, 20_000, 3)).astype(np.uint8)
+    colours[0, :4] = (100, 100, 100), (180, 180, 180), (0, 0, 0), (255, 255, 255)
+    table = pipeline_module._colour_table(tuple(prototypes))
+    np.testing.assert_array_equal(table(colours), _nearest(colours, prototypes))
+    assert table(colours)[0, 0] == (FREE if greens_first else OBSTACLE)
 
 
 def test_the_outward_offset_makes_black_win_less_often():
