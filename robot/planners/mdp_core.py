@@ -7,7 +7,7 @@ cell, its two 45-degree neighbours and its two 90-degree neighbours with probabi
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -59,23 +59,34 @@ class ValueIteration:
     sweeps: int = 20
     tolerance: float = 0.0
     cap: float | None = 1.0
+    # gamma folded into the (actions x cells, cells) matrix of TRANSITIONS: a sweep is one
+    # product
+    _stacked: FloatArray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_stacked", self._fold(TRANSITIONS))
+
+    def _fold(self, transitions: FloatArray) -> FloatArray:
+        actions, n, _ = transitions.shape
+        return transitions.reshape(actions * n, n) * self.gamma
 
     def run(self, reward: FloatArray, transitions: FloatArray = TRANSITIONS) -> FloatArray:
         """The value of every cell, shaped like ``reward``."""
         r = np.asarray(reward, dtype=float).reshape(-1)
         actions, n, _ = transitions.shape
-        # gamma folded into one (actions x cells, cells) matrix: a sweep is one product
-        stacked = transitions.reshape(actions * n, n) * self.gamma
+        stacked = self._stacked if transitions is TRANSITIONS else self._fold(transitions)
         q = np.empty(actions * n)
         v = np.zeros_like(r)
         backup = np.empty_like(r)
         by_action = q.reshape(actions, n)
+        # an array cap: np.minimum takes a scalar at twice the cost of 25 numbers
+        cap = None if self.cap is None else np.full(n, self.cap)
         for _ in range(self.sweeps):
-            np.matmul(stacked, v, out=q)
+            np.dot(stacked, v, out=q)  # matmul's numbers (the same BLAS call), less wrapper
             np.maximum.reduce(by_action, axis=0, out=backup)  # np.max without its wrapper
-            backup += r
-            if self.cap is not None:
-                np.minimum(backup, self.cap, out=backup)
+            np.add(backup, r, out=backup)
+            if cap is not None:
+                np.minimum(backup, cap, out=backup)
             if self.tolerance > 0 and float(np.abs(backup - v).max()) <= self.tolerance:
                 v = backup
                 break
