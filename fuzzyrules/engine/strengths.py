@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 import numpy as np
 
 from .. import model as m
-from .membership import FAMILIES, FloatArray
+from .membership import FAMILIES, Family, FloatArray
 from .operators import CONJUNCTIONS, DISJUNCTIONS, NormFn, apply_hedges, hedge
 
 if TYPE_CHECKING:
@@ -103,11 +103,11 @@ class GaussianProductLayer:
 
     name = "gaussian-product"
 
-    def __init__(self, weights: FloatArray, factors: list[_Factor] | None = None) -> None:
+    def __init__(self, weights: FloatArray, factors: _Factors | None = None) -> None:
         self.weights = np.ascontiguousarray(weights.T)  # (rules, [x, x^2, 1])
         self.n = (weights.shape[0] - 1) // 2
         self.extra = self.n + 1
-        self.factors = factors or []
+        self.factors = factors
 
     @classmethod
     def build(cls, rb: RuleBase) -> GaussianProductLayer | None:
@@ -155,10 +155,7 @@ class GaussianProductLayer:
                 return None
         if len(factors) > n or not weights.any():
             return None
-        terms: dict[tuple[int, str], list[tuple[tuple[str, ...], Any]]] = {}
-        for (i, name, hedges, _), rules in factors.items():
-            terms.setdefault((i, name), []).append((hedges, np.array(rules, dtype=np.intp)))
-        return cls(weights, [_factor(rb, i, name, uses) for (i, name), uses in terms.items()])
+        return cls(weights, _Factors.of(rb, factors) if factors else None)
 
     def strengths(self, buffer: FloatArray) -> FloatArray:
         n = self.n
@@ -166,16 +163,12 @@ class GaussianProductLayer:
         buffer[2 * n] = 1.0
         out = self.weights @ buffer
         np.exp(out, out=out)
-        if self.factors:
-            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-                for kernel, i, params, uses in self.factors:
-                    degree = kernel(buffer[i], *params)
-                    for hedges, rules in uses:
-                        out[rules] *= apply_hedges(hedges, degree)
+        if self.factors is not None:
+            self.factors.multiply(out, buffer)
         return out
 
     def point(self, x: list[float]) -> FloatArray:
-        if self.factors:
+        if self.factors is not None:
             buffer = np.empty((self.n + self.extra, 1))
             buffer[:self.n, 0] = x
             return self.strengths(buffer)[:, 0]
@@ -183,16 +176,90 @@ class GaussianProductLayer:
         return np.exp(out, out=out)
 
 
-# a term outside the quadratic form: its kernel, input row and parameters, then the rules
-# of each of its hedged literals
-_Factor = tuple[Any, int, tuple[float, ...], list[tuple[tuple[str, ...], Any]]]
+class _Terms:
+    """The membership degrees of a list of (input row, term) pairs, one row each: one kernel
+    call per batchable family for all its terms (parameters as columns), one call per term
+    for the others."""
+
+    def __init__(self, items: list[tuple[Family, int, tuple[float, ...]]]) -> None:
+        by_family: dict[str, list[tuple[int, int, tuple[float, ...]]]] = {}
+        families = {}
+        for row, (family, i, params) in enumerate(items):
+            families[family.name] = family
+            by_family.setdefault(family.name, []).append((row, i, params))
+        self.count = len(items)
+        self.groups = [
+            (families[name], np.array([r for r, _, _ in group], dtype=np.intp),
+             np.array([i for _, i, _ in group], dtype=np.intp), [p for _, _, p in group],
+             np.array([p for _, _, p in group]).T[:, :, None]  # (params, terms, 1)
+             if families[name].batchable else None)
+            for name, group in by_family.items()
+        ]
+
+    def into(self, block: FloatArray, out: FloatArray) -> None:
+        """Write each term's degrees over ``block``'s points into its row of ``out``."""
+        for family, rows, inputs, params, columns in self.groups:
+            if columns is not None:
+                out[rows] = family.kernel(block[inputs], *columns)
+            else:
+                for row, i, p in zip(rows, inputs, params, strict=True):
+                    out[row] = family.kernel(block[i], *p)
 
 
-def _factor(rb: RuleBase, i: int, name: str, uses: list[tuple[tuple[str, ...], Any]]
-            ) -> _Factor:
-    term = rb.inputs[i].term(name)
-    assert term is not None
-    return (FAMILIES[term.family].kernel, i, term.params, uses)
+class _Factors:
+    """The literals of `GaussianProductLayer`'s rules outside its quadratic form, multiplied
+    into the rules' strengths in the order the rules name them. Rows of one table: each term's
+    degrees, then each hedged literal's; a step multiplies every rule that has a k-th such
+    literal by it (their first, their second, ...): one gather and one product for all."""
+
+    def __init__(self, terms: _Terms, hedged: list[tuple[int, int, tuple[str, ...]]],
+                 steps: list[tuple[Any, Any]]) -> None:
+        self.terms = terms
+        self.hedged = hedged  # (row, the term's row, hedges)
+        self.steps = steps  # (rules, their rows)
+        self.rows = terms.count + len(hedged)
+
+    @classmethod
+    def of(cls, rb: RuleBase, literals: dict[tuple[int, str, tuple[str, ...], int], list[int]]
+           ) -> _Factors:
+        """From the rules of each (input, term, hedges, repeat) literal, in rule base order."""
+        term_rows: dict[tuple[int, str], int] = {}
+        uses: list[tuple[int, tuple[str, ...], list[int]]] = []
+        for (i, name, hedges, _), rules in literals.items():
+            uses.append((term_rows.setdefault((i, name), len(term_rows)), hedges, rules))
+        items = []
+        for i, name in term_rows:
+            term = rb.inputs[i].term(name)
+            assert term is not None
+            items.append((FAMILIES[term.family], i, term.params))
+        hedged: list[tuple[int, int, tuple[str, ...]]] = []
+        sequence: dict[int, list[int]] = {}
+        # each term's literals together, as the rules were once multiplied term by term
+        for term_row in term_rows.values():
+            for row, hedges, rules in uses:
+                if row != term_row:
+                    continue
+                if hedges:
+                    hedged.append((len(term_rows) + len(hedged), row, hedges))
+                    row = hedged[-1][0]
+                for r in rules:
+                    sequence.setdefault(r, []).append(row)
+        steps = []
+        for k in range(max(map(len, sequence.values()))):
+            rules = [r for r in sorted(sequence) if len(sequence[r]) > k]
+            steps.append((np.array(rules, dtype=np.intp),
+                          np.array([sequence[r][k] for r in rules], dtype=np.intp)))
+        return cls(_Terms(items), hedged, steps)
+
+    def multiply(self, out: FloatArray, block: FloatArray) -> None:
+        """Multiply the factors into ``out`` (rules, points), in place."""
+        table = np.empty((self.rows, block.shape[1]))
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            self.terms.into(block, table)
+            for row, source, hedges in self.hedged:
+                table[row] = apply_hedges(hedges, table[source])
+        for rules, rows in self.steps:
+            out[rules] *= table[rows]
 
 
 # ("lit", k) | ("any", hedges) | ("read", _Read) | ("not", node) | ("and"/"or", nodes)
@@ -229,18 +296,12 @@ class GeneralLayer:
                         (r, rule.weight, a.hedges))
         self.operators = [(CONJUNCTIONS[c].apply, DISJUNCTIONS[d].apply)
                           for c, d in map(rb.operators, rb.rules)]
-        by_family: dict[str, list[tuple[int, int, tuple[float, ...]]]] = {}
-        for (variable, term_name), use in self.uses.items():
+        items = []
+        for variable, term_name in self.uses:  # in use order: one row each
             term = rb.input(variable).term(term_name)
             assert term is not None  # semantics resolved every reference
-            by_family.setdefault(term.family, []).append((use, index[variable], term.params))
-        self.families = [
-            (FAMILIES[family], np.array([u for u, _, _ in items], dtype=np.intp),
-             np.array([i for _, i, _ in items], dtype=np.intp), [p for _, _, p in items],
-             np.array([p for _, _, p in items]).T[:, :, None]  # (params, terms, 1)
-             if FAMILIES[family].batchable else None)
-            for family, items in by_family.items()
-        ]
+            items.append((FAMILIES[term.family], index[variable], term.params))
+        self.terms = _Terms(items)
         self.literal_use = np.array([use for use, _ in self.literals], dtype=np.intp)
         self.hedged = [(k, hedges) for (_, hedges), k in self.literals.items() if hedges]
         # rules that read outputs go last, in rule order: they read the rows before theirs
@@ -270,14 +331,8 @@ class GeneralLayer:
 
     def _memberships(self, block: FloatArray) -> FloatArray:
         """(literals, points): each literal's hedged membership degree."""
-        n = block.shape[1]
-        uses = np.empty((len(self.uses), n))
-        for family, rows, inputs, params, columns in self.families:
-            if columns is not None:  # a batchable family
-                uses[rows] = family.kernel(block[inputs], *columns)
-            else:
-                for row, i, p in zip(rows, inputs, params, strict=True):
-                    uses[row] = family.kernel(block[i], *p)
+        uses = np.empty((self.terms.count, block.shape[1]))
+        self.terms.into(block, uses)
         literals = uses[self.literal_use]
         for k, hedges in self.hedged:
             literals[k] = apply_hedges(hedges, literals[k])

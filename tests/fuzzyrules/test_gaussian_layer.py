@@ -78,8 +78,11 @@ def test_the_stalled_reward_takes_the_quadratic_form_with_its_ramps_as_factors()
     layer = choose_layer(rb)
     assert isinstance(layer, GaussianProductLayer)
     # `stalled is long`, `stalled is not long`, `visited is walked`, `visited is not walked`:
-    # two terms, each computed once per block
-    assert sorted((i, len(uses)) for _, i, _, uses in layer.factors) == [(4, 2), (5, 2)]
+    # two terms, each computed once per block (in one ramp call), and two negations
+    factors = layer.factors
+    assert factors is not None and factors.terms.count == 2
+    assert [inputs.tolist() for _, _, inputs, _, _ in factors.terms.groups] == [[4, 5]]
+    assert [hedges for _, _, hedges in factors.hedged] == [("not",), ("not",)]
     rng = np.random.default_rng(3)
     points = rng.random((6, 300))
     points[4:, :50] = rng.choice([0.0, 0.25, 0.75, 1.0], (2, 50))  # the ramps' corners
