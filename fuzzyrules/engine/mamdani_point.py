@@ -6,23 +6,36 @@ sampled once at compile time (`MamdaniOutput.point`), with no buffer, block or p
 The numbers are the general path's for a batch of one point. As with `compiled.point_function`,
 whatever the generated code cannot decide (bad input, no rule fired without a default) goes to
 the general path, which raises its own error.
+
+The common output, a centroid of terms implied by ``min`` or ``product`` and aggregated by
+``max``, is generated in full (`centroid_lines`): where a single term is positive on the
+grid, its implied set's area and moment are closed forms of the term's strength (`Solo`), and
+only the grid points where terms overlap are sampled per call. The sums are the batch's sums
+in another order, so the value agrees with the batch's to rounding (1e-12 of the range).
 """
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections.abc import Callable, Sequence
-from typing import TYPE_CHECKING
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
 
 from .codegen import Output, Unsupported, degrees, source
 from .compiled import PointFn, point_function
 from .consequents import Consequents
 from .mamdani import MamdaniOutput
+from .membership import FloatArray
+from .scalar_forms import hedge_form, literal
 
 if TYPE_CHECKING:
+    from .. import model as m
     from ..rule_base import RuleBase
 
-__all__ = ["mamdani_point"]
+__all__ = ["Solo", "centroid_lines", "mamdani_point"]
 
 
 def mamdani_point(rb: RuleBase, consequents: Consequents, names: tuple[str, ...],
@@ -34,16 +47,20 @@ def mamdani_point(rb: RuleBase, consequents: Consequents, names: tuple[str, ...]
     if not plans or any(o.mamdani is None or o.hold for o in plans):
         return None
     try:
-        lines, found = degrees(rb)
+        body, found = degrees(rb)
     except Unsupported:
         return None
-    body = [*lines, f"w = ({''.join(f'{w}, ' for w in found)})"]
-    body += [f"n{k}, d{k} = output{k}(w)" for k in range(len(plans))]
-    outputs = [Output(o.name, o.average, o.default, o.clip) for o in plans]
-    code = source(rb, body, outputs)
-    finish = {f"output{k}": _finish(o.mamdani) for k, o in enumerate(plans)
-              if o.mamdani is not None}
-    return point_function(code, names, None, repair, no_fire, finish)
+    calls: dict[str, Any] = {"bisect": bisect.bisect_left}
+    for k, o in enumerate(plans):
+        assert o.mamdani is not None
+        lines = centroid_lines(k, o.mamdani, rb.output(o.name), found, calls)
+        if lines is None:  # the general point of the output's grid, from a tuple of degrees
+            body += [f"n{k}, d{k} = output{k}(({''.join(f'{w}, ' for w in found)}))"]
+            calls[f"output{k}"] = _finish(o.mamdani)
+        else:
+            body += lines
+    outputs = [Output(o.name, True, o.default, o.clip) for o in plans]  # value = n / d
+    return point_function(source(rb, body, outputs), names, None, repair, no_fire, calls)
 
 
 def _finish(output: MamdaniOutput) -> Callable[[Sequence[float]], tuple[float, float]]:
@@ -55,3 +72,106 @@ def _finish(output: MamdaniOutput) -> Callable[[Sequence[float]], tuple[float, f
         return (value, 0.0) if math.isnan(value) else (value, 1.0)
 
     return finish
+
+
+@dataclass(frozen=True)
+class Solo:
+    """The grid points where one term alone is positive, for its implied set's area and
+    moment as closed forms of the strength ``g``. Under ``min``: the points are sorted by the
+    term's value ``v``; the ``j`` below ``g`` (``bisect`` in ``values``) give ``v``, the others
+    ``g``, so
+    area = below[j] + g * (count - j) and moment = below_moment[j] + g * above_x[j] (prefix
+    sums of v and v x, suffix sums of x). Under ``product``: g * area and g * moment."""
+
+    values: list[float]
+    below: list[float]
+    below_moment: list[float]
+    above_x: list[float]
+    area: float
+    moment: float
+
+    @classmethod
+    def of(cls, v: FloatArray, x: FloatArray) -> Solo:
+        order = np.argsort(v, kind="stable")
+        v, x = v[order], x[order]
+        zero = np.zeros(1)
+        return cls(v.tolist(), np.concatenate([zero, np.cumsum(v)]).tolist(),
+                   np.concatenate([zero, np.cumsum(v * x)]).tolist(),
+                   np.concatenate([np.cumsum(x[::-1])[::-1], zero]).tolist(),
+                   float(v.sum()), float(v @ x))
+
+
+def centroid_lines(k: int, output: MamdaniOutput, variable: m.OutputVariable,
+                   found: list[str], calls: dict[str, Any]) -> list[str] | None:
+    """Statements setting n{k}, d{k} to output ``k``'s moment and area at one point, from the
+    rules' degrees ``found``, adding the constants they read to ``calls``; None for outputs
+    other than a centroid of ``min`` or ``product`` implication under ``max``, and for
+    tables with a value that is not finite."""
+    table = output.table
+    if (variable.defuzzifier != "centroid" or variable.aggregate != "max"
+            or variable.implication not in ("min", "product") or not output.conclusions
+            or not np.isfinite(table).all()):
+        return None
+    lines, strength = _strengths(k, output, found)
+    concluded = np.zeros(len(table), dtype=bool)
+    concluded[list(strength)] = True
+    positive = (table > 0.0) & concluded[:, None]
+    count = positive.sum(axis=0)
+    areas, moments = [], []
+    for t, g in strength.items():
+        alone = positive[t] & (count == 1)
+        if not alone.any():
+            continue
+        solo = Solo.of(table[t, alone], output.x[alone])
+        name = f"{k}_{t}"
+        if variable.implication == "product":
+            areas.append(f"{g} * {literal(solo.area)}")
+            moments.append(f"{g} * {literal(solo.moment)}")
+            continue
+        calls.update({f"V{name}": solo.values, f"B{name}": solo.below, f"M{name}": solo.below_moment,
+                      f"X{name}": solo.above_x})
+        lines.append(f"j{name} = bisect(V{name}, {g})")
+        areas.append(f"(B{name}[j{name}] + {g} * ({int(alone.sum())} - j{name}))")
+        moments.append(f"(M{name}[j{name}] + {g} * X{name}[j{name}])")
+    shared = count > 1
+    if shared.any():
+        terms = [t for t in strength if positive[t, shared].any()]
+        calls[f"overlap{k}"] = _overlap(output, table[terms][:, shared], output.x[shared])
+        lines.append(f"a{k}, q{k} = overlap{k}({''.join(f'{strength[t]}, ' for t in terms)})")
+        areas.append(f"a{k}")
+        moments.append(f"q{k}")
+    lines += [f"n{k} = {' + '.join(moments) or '0.0'}", f"d{k} = {' + '.join(areas) or '0.0'}"]
+    return lines
+
+
+def _strengths(k: int, output: MamdaniOutput, found: list[str]
+               ) -> tuple[list[str], dict[int, str]]:
+    """Statements merging the conclusions' weighted, hedged strengths into each term's
+    largest (the batch's order), and the local of each concluded term."""
+    lines: list[str] = []
+    merged: dict[int, str] = {}
+    for i, c in enumerate(output.conclusions):
+        w = found[c.rule]
+        if c.weight != 1.0:  # w * 1.0 is w
+            lines.append(f"c{k}_{i} = {w} * {literal(c.weight)}")
+            w = f"c{k}_{i}"
+        for j, hedge in enumerate(reversed(c.hedges)):
+            lines.append(f"c{k}_{i}_{j} = {hedge_form(hedge).format(m=w)}")
+            w = f"c{k}_{i}_{j}"
+        before = merged.get(c.term, "0.0")
+        lines.append(f"g{k}_{i} = ({w} if {w} > {before} else {before})")
+        merged[c.term] = f"g{k}_{i}"
+    return lines, merged
+
+
+def _overlap(output: MamdaniOutput, table: FloatArray, x: FloatArray
+             ) -> Callable[..., tuple[float, float]]:
+    """The area and moment of the aggregated set over the grid points where terms overlap,
+    from those terms' strengths (the rows of ``table``)."""
+    implication = output.implication
+
+    def overlap(*strengths: float) -> tuple[float, float]:
+        mu = np.max(implication(np.array(strengths)[:, None], table), axis=0, initial=0.0)
+        return float(mu.sum()), float(mu @ x)
+
+    return overlap

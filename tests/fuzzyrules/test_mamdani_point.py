@@ -38,9 +38,10 @@ def _agree(rb: fuzzyrules.RuleBase, points: list[dict[str, float]]) -> None:
 
 
 @st.composite
-def mamdani_systems(draw: st.DrawFn) -> str:
+def mamdani_systems(draw: st.DrawFn, centroid_of_max: bool = False) -> str:
     """Two inputs with 2-3 terms; one or two Mamdani outputs of every defuzzifier, grid,
-    implication and aggregation; rules with and/or/not, hedges and weights."""
+    implication and aggregation (or only centroids under ``max``, the generated closed forms,
+    on grids up to 3,000 points); rules with and/or/not, hedges and weights."""
     families = ["triangle({a!r}, {b!r}, {c!r})", "gaussian({b!r}, {s!r})",
                 "trapezoid({a!r}, {b!r}, {b!r}, {c!r})", "bell({b!r}, {s!r}, 2)"]
 
@@ -59,10 +60,13 @@ def mamdani_systems(draw: st.DrawFn) -> str:
     outputs = []
     for name in ["y", "z"][:draw(st.integers(1, 2))]:
         grid = draw(st.sampled_from(["resolution", "points"]))
-        options = [draw(st.sampled_from(DEFUZZIFIERS)),
+        defuzzifiers = ["centroid"] if centroid_of_max else DEFUZZIFIERS
+        aggregates = ["max"] if centroid_of_max else ["max", "probsum", "bounded_sum"]
+        options = [draw(st.sampled_from(defuzzifiers)),
                    f"implication {draw(st.sampled_from(['min', 'product']))}",
-                   f"aggregate {draw(st.sampled_from(['max', 'probsum', 'bounded_sum']))}",
-                   f"{grid} {draw(st.integers(5, 300))}", "default nan"]
+                   f"aggregate {draw(st.sampled_from(aggregates))}",
+                   f"{grid} {draw(st.integers(5, 3000 if centroid_of_max else 300))}",
+                   "default nan"]
         lines += [f"output {name} on [-2, 3] : {', '.join(options)}:", *terms(-2.0, 3.0, 3)]
         outputs.append(name)
     lines.append(f"and = {draw(st.sampled_from(['min', 'product']))}")
@@ -84,6 +88,32 @@ def mamdani_systems(draw: st.DrawFn) -> str:
 def test_point_path_agrees_with_the_general_path_on_random_systems(
         text: str, points: list[tuple[float, float]]) -> None:
     _agree(fuzzyrules.loads(text), [{"u": u, "v": v} for u, v in points])
+
+
+@settings(max_examples=40, deadline=None)
+@given(mamdani_systems(centroid_of_max=True),
+       st.lists(st.tuples(st.floats(-0.2, 1.2), st.floats(0, 1)), min_size=1, max_size=6))
+def test_centroids_under_max_agree_with_the_general_path_on_random_systems(
+        text: str, points: list[tuple[float, float]]) -> None:
+    _agree(fuzzyrules.loads(text), [{"u": u, "v": v} for u, v in points])
+
+
+# x = 0.25 gives the first rule 0.25 and the second 0.75. On the grid 0, 1, 2, 3, 4, lo is
+# 0, 1, .5, 0, 0 and hi 0, 0, .5, 1, 0: they overlap at 2 only. Under min the aggregated set is
+# 0, .25, max(.25, .5), .75, 0: centroid 3.5 / 1.5. Under product 0, .25, max(.125, .375), .75,
+# 0: centroid 3.25 / 1.375.
+OVERLAP = ("input x on [0, 1]:\n    a = ramp(0, 1)\n"
+           "output y on [0, 4] : centroid, implication {}, aggregate max, points 5:\n"
+           "    lo = triangle(0, 1, 3)\n    hi = triangle(1, 3, 4)\n"
+           "if x is a then y is lo\nif x is not a then y is hi\n")
+
+
+@pytest.mark.parametrize(("implication", "expected"), [("min", 3.5 / 1.5),
+                                                       ("product", 3.25 / 1.375)])
+def test_centroid_of_overlapping_terms_by_hand(implication: str, expected: float) -> None:
+    engine = fuzzyrules.loads(OVERLAP.format(implication)).compile()
+    assert engine.evaluate(x=0.25)["y"] == pytest.approx(expected, rel=1e-14)
+    assert engine.evaluate(x=np.array([0.25]))["y"][0] == pytest.approx(expected, rel=1e-14)
 
 
 @pytest.mark.parametrize("path", sorted(p.relative_to(CONFORMANCE).as_posix() for p in
