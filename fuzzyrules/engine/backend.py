@@ -15,6 +15,7 @@ the rule base at all.
 
 from __future__ import annotations
 
+import functools
 import os
 import threading
 import warnings
@@ -27,6 +28,7 @@ import numpy as np
 from .codegen import Source, Unsupported, generate
 from .compiled import (
     PointFn,
+    keywords,
     numba_available,
     numba_module,
     point_function,
@@ -99,6 +101,7 @@ class Accelerator:
         if backend == "numba" and not numba_available():
             raise BackendError("backend 'numba' needs numba: pip install 'fuzzyrules[fast]'")
         self.point: PointFn | None = None
+        self._attached: tuple[Any, Callable[..., Any]] | None = None
         if self.source is not None:  # with auto, the AUTO_POINTS-th scalar call switches
             switch = self._switch_points if self._auto and numba_available() else None
             self.point = self._point(None, (AUTO_POINTS, switch) if switch else None)
@@ -128,10 +131,33 @@ class Accelerator:
             self.kernel = table_module().kernel
             if self._names is not None:
                 self.point = table_point_function(self.tables, self._names, self.kernel)
+            self._install()
             return
         module = numba_module(self.source)
         self.point = self._point(module.core) or self.point
         self.kernel = module.kernel
+        self._install()
+
+    def attach(self, engine: Any, method: Callable[..., Any]) -> None:
+        """Make the keyword twin of `point` (`compiled.keywords`) ``engine``'s own
+        ``evaluate``, in front of ``method``, its class's: a scalar call then costs no
+        dictionary. Only once, and not where a subclass defines its own evaluate."""
+        if self._attached is None and type(engine).evaluate is method:
+            self._attached = (engine, method)
+            self._install()
+
+    def _install(self) -> None:
+        """(Re)place the attached engine's keyword twin after `point` changed (numba's
+        core); the table kernel's point has none, so the class's method serves again."""
+        if self._attached is None:
+            return
+        engine, method = self._attached
+        twin = None if self.point is None else keywords(self.point,
+                                                          functools.partial(method, engine))
+        if twin is None:
+            vars(engine).pop("evaluate", None)
+        else:
+            vars(engine)["evaluate"] = twin
 
     def _kernel(self, n: int) -> Callable[..., int] | None:
         if self.kernel is None and self._auto:

@@ -10,11 +10,13 @@ processes load the machine code from numba's cache beside the file.
 
 from __future__ import annotations
 
+import builtins
 import functools
 import hashlib
 import importlib.metadata
 import importlib.util
 import itertools
+import keyword
 import math
 import os
 import re
@@ -35,8 +37,17 @@ from .codegen import Source, finish_lines
 from .scalar_forms import literal
 from .tables import Tables
 
-__all__ = ["PointFn", "numba_available", "numba_key", "numba_module", "numba_version",
-           "point_function", "table_module", "table_point_function"]
+__all__ = [
+    "PointFn",
+    "keywords",
+    "numba_available",
+    "numba_key",
+    "numba_module",
+    "numba_version",
+    "point_function",
+    "table_module",
+    "table_point_function",
+]
 
 PointFn = Callable[[Mapping[str, Any]], "dict[str, float] | None"]
 _SCALARS = (float, int, np.floating, np.integer)
@@ -185,17 +196,50 @@ def point_function(source: Source, names: tuple[str, ...], core: Callable[..., A
     path (which raises the proper error, or gives numpy's inf and NaN). With ``core`` None the
     source's body is written inline (plain Python: no call, no tuple of results); ``calls``
     are globals the body calls (a Mamdani output's finish); ``after`` = (n, fn) calls fn once,
-    at the n-th point decided (`auto`'s switch to numba)."""
+    at the n-th point decided (`auto`'s switch to numba). Its `keywords` twin takes the
+    inputs as keyword parameters instead (see there)."""
     xs = [f"x{i}" for i in range(len(names))]
-    tup = "".join(f"{x}, " for x in xs)
     lines = ["def point(kw):", f"    if len(kw) != {len(names)}:", "        return None"]
     if names:
         lines += ["    try:", *(f"        {x} = kw[{n!r}]" for x, n in zip(xs, names, strict=True)),
-                  "    except KeyError:", "        return None",
-                  f"    if {' or '.join(f'type({x}) is not float' for x in xs)}:",
+                  "    except KeyError:", "        return None"]
+    lines += _point_lines(source, core, "None", after)
+    given = ", ".join(f"_P{i}_" for i in range(len(names)))
+    fallback = f"slow(**given({given}))"
+    named = [f"def by_keywords(*_args, {''.join(f'_P{i}_=MISSING, ' for i in range(len(names)))}"
+               "**_rest):", "    if _args or _rest:",
+               f"        return slow(*_args, **given({given}), **_rest)"]
+    if names:
+        named.append(f"    {', '.join(xs)}, = {given},")
+    named += _point_lines(source, core, fallback, after)
+    namespace: dict[str, Any] = {**(calls or {}), "core": core, "repair": repair,
+                                 "no_fire": no_fire, "as_float": _as_float, "exp": math.exp,
+                                 "sqrt": math.sqrt, "pow": math.pow, "NAN": math.nan,
+                                 "INF": math.inf, "decided": itertools.count(1),
+                                 "after": after[1] if after else None, "MISSING": _MISSING,
+                                 "given": _given(names), "slow": None}
+    exec(compile("\n".join(lines), "<fuzzyrules point>", "exec"), namespace)
+    text = "\n".join(named)
+    if _plain_names(names, text, namespace):
+        text = re.sub(r"\b_P(\d+)_\b", lambda found: names[int(found[1])], text)
+        exec(compile(text, "<fuzzyrules point>", "exec"), namespace)
+    point: PointFn = namespace["point"]
+    return point
+
+
+def _point_lines(source: Source, core: Callable[..., Any] | None, fail: str,
+                 after: tuple[int, Callable[[], None]] | None) -> list[str]:
+    """A point function's statements once its inputs x0.. are read: their type and range
+    checks, the body (inline, or a call of ``core``), each output's finish and the result;
+    ``return fail`` where the point is not decided here."""
+    xs = [f"x{i}" for i in range(source.inputs)]
+    tup = "".join(f"{x}, " for x in xs)
+    lines = []
+    if xs:
+        lines += [f"    if {' or '.join(f'type({x}) is not float' for x in xs)}:",
                   *(f"        {x} = as_float({x})" for x in xs),
                   f"        if {' or '.join(f'{x} is None' for x in xs)}:",
-                  "            return None"]
+                  f"            return {fail}"]
     for i, x in enumerate(xs):
         low, high = literal(source.low[i]), literal(source.high[i])
         lines += [f"    if not ({low} <= {x} <= {high}):", f"        {x} = repair({i}, {x})"]
@@ -203,21 +247,54 @@ def point_function(source: Source, names: tuple[str, ...], core: Callable[..., A
     evaluate = [f"({nd}) = core({tup})"] if core is not None else inlined(source.body)
     evaluate = evaluate or ["pass"]  # no rules and no outputs: nothing to compute
     lines += ["    try:", *(f"        {s}" for s in evaluate),
-              "    except (ArithmeticError, ValueError):", "        return None"]
+              "    except (ArithmeticError, ValueError):", f"        return {fail}"]
     for k, out in enumerate(source.outputs):
         lines += [f"    {s}" for s in finish_lines(k, out, f"v{k}", f"no_fire({k}, ({tup}))")]
     if after is not None:
         lines += [f"    if next(decided) == {after[0]}:", "        after()"]
     items = ", ".join(f"{o.name!r}: v{k}" for k, o in enumerate(source.outputs))
-    lines.append(f"    return {{{items}}}")
-    namespace: dict[str, Any] = {**(calls or {}), "core": core, "repair": repair,
-                                 "no_fire": no_fire, "as_float": _as_float, "exp": math.exp,
-                                 "sqrt": math.sqrt, "pow": math.pow, "NAN": math.nan,
-                                 "INF": math.inf, "decided": itertools.count(1),
-                                 "after": after[1] if after else None}
-    exec(compile("\n".join(lines), "<fuzzyrules point>", "exec"), namespace)
-    point: PointFn = namespace["point"]
-    return point
+    return [*lines, f"    return {{{items}}}"]
+
+
+class _Missing:
+    """The default of a keyword not given (`keywords`)."""
+
+    def __repr__(self) -> str:
+        return "<required>"
+
+
+_MISSING = _Missing()
+_IDENTIFIER = re.compile(r"\b[A-Za-z_]\w*\b")
+
+
+def _given(names: tuple[str, ...]) -> Callable[..., dict[str, Any]]:
+    """The keywords a call passed, by name, from its parameters' values."""
+
+    def given(*values: Any) -> dict[str, Any]:
+        return {n: v for n, v in zip(names, values, strict=True) if v is not _MISSING}
+
+    return given
+
+
+def _plain_names(names: tuple[str, ...], text: str, namespace: Mapping[str, Any]) -> bool:
+    """Whether every input name can be a parameter of ``text``: an identifier that is no
+    keyword, builtin, global or other name of the generated code."""
+    taken = set(_IDENTIFIER.findall(text)) | set(namespace) | set(dir(builtins))
+    return len(set(names)) == len(names) and all(
+        n.isidentifier() and not keyword.iskeyword(n) and n not in taken for n in names)
+
+
+def keywords(point: PointFn, slow: Callable[..., Any]) -> Callable[..., Any] | None:
+    """The twin of ``point`` that takes the inputs as keyword parameters: Python binds them
+    with no dictionary built, checked or looked up, which is most of a scalar call's cost.
+    Anything it cannot decide (another keyword, a positional argument, a value that is not a
+    plain number, a point for the array path) goes to ``slow(**the same keywords)``. None
+    where an input's name cannot be a parameter (a Python keyword, a builtin's name)."""
+    namespace = point.__globals__
+    found: Callable[..., Any] | None = namespace.get("by_keywords")
+    if found is not None:
+        namespace["slow"] = slow
+    return found
 
 
 def table_point_function(tables: Tables, names: tuple[str, ...], kernel: Callable[..., int]

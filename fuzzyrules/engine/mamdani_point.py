@@ -128,8 +128,8 @@ def centroid_lines(k: int, output: MamdaniOutput, variable: m.OutputVariable,
             areas.append(f"{g} * {literal(solo.area)}")
             moments.append(f"{g} * {literal(solo.moment)}")
             continue
-        calls.update({f"V{name}": solo.values, f"B{name}": solo.below, f"M{name}": solo.below_moment,
-                      f"X{name}": solo.above_x})
+        calls.update({f"V{name}": solo.values, f"B{name}": solo.below,
+                      f"M{name}": solo.below_moment, f"X{name}": solo.above_x})
         lines.append(f"j{name} = bisect(V{name}, {g})")
         areas.append(f"(B{name}[j{name}] + {g} * ({int(alone.sum())} - j{name}))")
         moments.append(f"(M{name}[j{name}] + {g} * X{name}[j{name}])")

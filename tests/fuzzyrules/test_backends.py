@@ -6,8 +6,10 @@ difference of weighted terms, and its own relative error is that of the terms, n
 
 from __future__ import annotations
 
+import functools
 import importlib.util
 import math
+import pickle
 import sys
 from pathlib import Path
 
@@ -317,3 +319,64 @@ def test_point_path_nests_long_folds_only_so_deep() -> None:
     for x in (0.0, 0.3, 0.97, 1.0):
         _close({k: np.asarray([v]) for k, v in engine.evaluate(x=x).items()},
                engine.evaluate(x=np.array([x])))  # an array: the general path
+
+
+POINT = {"obstacle": 0.2, "danger": 0.7, "free": 0.4, "target": 0.9}
+
+
+def _same_outcome(engine: fuzzyrules.Engine, *args: object, **inputs: object) -> None:
+    """``engine.evaluate`` (after the first call, its keyword twin) answers as the class's
+    method does: the same values, or the same exception and message."""
+    method = functools.partial(fuzzyrules.Engine.evaluate, engine)
+    try:
+        want = method(*args, **inputs)
+    except Exception as e:  # any error: the twin must raise the same one
+        with pytest.raises(type(e)) as got:
+            engine.evaluate(*args, **inputs)
+        assert str(got.value) == str(e)
+        return
+    found = engine.evaluate(*args, **inputs)
+    assert found.keys() == want.keys()
+    for name, value in want.items():
+        assert type(found[name]) is type(value)
+        np.testing.assert_array_equal(found[name], value)
+
+
+def test_scalar_calls_after_the_first_bind_their_keywords_and_answer_as_before() -> None:
+    engine = fuzzyrules.load(ROOT / "robot" / "rulebases" / "reward.rules").compile(
+        backend="numpy")
+    first = engine.evaluate(**POINT)
+    assert "evaluate" in vars(engine)  # later calls take the keyword twin
+    assert engine.evaluate(**POINT) == first
+    for changed in [{"obstacle": np.float32(0.25)}, {"danger": 1}, {"free": np.array(0.5)},
+                    {"target": 2.0}, {"target": -0.5}, {"free": np.array([0.1, 0.5])},
+                    {"obstacle": math.nan}, {"danger": math.inf}, {"free": "0.3"},
+                    {"speed": 1.0}]:
+        _same_outcome(engine, **{**POINT, **changed})
+    _same_outcome(engine, **{k: v for k, v in POINT.items() if k != "free"})
+    _same_outcome(engine, 0.2, **POINT)
+    assert pickle.loads(pickle.dumps(engine)).evaluate(**POINT) == first
+
+
+def test_inputs_named_like_the_generated_code_keep_the_dictionary_path() -> None:
+    rb = fuzzyrules.loads("input x0, float on [0, 1]:\n    a = ramp(0, 1)\n"
+                          "output y : weighted_average, default 0\n"
+                          "if x0 is a and float is a then y = 2\nif x0 is not a then y = 1\n")
+    engine = rb.compile(backend="numpy")
+    # and = min: weight min(0.5, 0.25) for 2 and 1 - 0.5 for 1: (0.5 + 0.5) / 0.75
+    for _ in range(2):
+        assert engine.evaluate(x0=0.5, float=0.25)["y"] == pytest.approx(4 / 3, rel=1e-15)
+    assert "evaluate" not in vars(engine)
+
+
+@needs_numba
+def test_the_keyword_twin_follows_autos_switch_to_numba(monkeypatch: pytest.MonkeyPatch
+                                                        ) -> None:
+    monkeypatch.setattr(backend_module, "AUTO_POINTS", 5)
+    engine = fuzzyrules.load(ROOT / "robot" / "rulebases" / "reward.rules").compile()
+    for _ in range(6):
+        engine.evaluate(**POINT)
+    assert engine.backend == "numba"
+    assert vars(engine)["evaluate"].__globals__["core"] is not None  # the twin calls numba's
+    _same_outcome(engine, **POINT)
+    _same_outcome(engine, **{**POINT, "danger": math.nan})
