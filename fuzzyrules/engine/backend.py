@@ -15,9 +15,9 @@ the rule base at all.
 
 from __future__ import annotations
 
-import functools
 import os
 import threading
+import types
 import warnings
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
@@ -153,7 +153,7 @@ class Accelerator:
             return
         engine, method = self._attached
         twin = None if self.point is None else keywords(self.point,
-                                                          functools.partial(method, engine))
+                                                          types.MethodType(method, engine))
         if twin is None:
             vars(engine).pop("evaluate", None)
         else:

@@ -203,15 +203,17 @@ def point_function(source: Source, names: tuple[str, ...], core: Callable[..., A
     if names:
         lines += ["    try:", *(f"        {x} = kw[{n!r}]" for x, n in zip(xs, names, strict=True)),
                   "    except KeyError:", "        return None"]
-    lines += _point_lines(source, core, "None", after)
+    lines += _point_lines(source, core, "None", after, convert=True)
     given = ", ".join(f"_P{i}_" for i in range(len(names)))
-    fallback = f"slow(**given({given}))"
+    missing = " or ".join(f"_P{i}_ is MISSING" for i in range(len(names))) or "False"
+    passed = ", ".join(f"{n}=_P{i}_" for i, n in enumerate(names))  # names checked below
+    fallback = f"(slow(**given({given})) if {missing} else slow({passed}))"
     named = [f"def by_keywords(*_args, {''.join(f'_P{i}_=MISSING, ' for i in range(len(names)))}"
                "**_rest):", "    if _args or _rest:",
                f"        return slow(*_args, **given({given}), **_rest)"]
     if names:
         named.append(f"    {', '.join(xs)}, = {given},")
-    named += _point_lines(source, core, fallback, after)
+    named += _point_lines(source, core, fallback, after, convert=False)
     namespace: dict[str, Any] = {**(calls or {}), "core": core, "repair": repair,
                                  "no_fire": no_fire, "as_float": _as_float, "exp": math.exp,
                                  "sqrt": math.sqrt, "pow": math.pow, "NAN": math.nan,
@@ -220,7 +222,7 @@ def point_function(source: Source, names: tuple[str, ...], core: Callable[..., A
                                  "given": _given(names), "slow": None}
     exec(compile("\n".join(lines), "<fuzzyrules point>", "exec"), namespace)
     text = "\n".join(named)
-    if _plain_names(names, text, namespace):
+    if _plain_names(names, text.replace(passed, ""), namespace):
         text = re.sub(r"\b_P(\d+)_\b", lambda found: names[int(found[1])], text)
         exec(compile(text, "<fuzzyrules point>", "exec"), namespace)
     point: PointFn = namespace["point"]
@@ -228,18 +230,22 @@ def point_function(source: Source, names: tuple[str, ...], core: Callable[..., A
 
 
 def _point_lines(source: Source, core: Callable[..., Any] | None, fail: str,
-                 after: tuple[int, Callable[[], None]] | None) -> list[str]:
+                 after: tuple[int, Callable[[], None]] | None, convert: bool) -> list[str]:
     """A point function's statements once its inputs x0.. are read: their type and range
     checks, the body (inline, or a call of ``core``), each output's finish and the result;
-    ``return fail`` where the point is not decided here."""
+    ``return fail`` where the point is not decided here, which without ``convert`` is also
+    where an input is not a float (an int, a numpy scalar)."""
     xs = [f"x{i}" for i in range(source.inputs)]
     tup = "".join(f"{x}, " for x in xs)
     lines = []
-    if xs:
+    if xs and convert:
         lines += [f"    if {' or '.join(f'type({x}) is not float' for x in xs)}:",
                   *(f"        {x} = as_float({x})" for x in xs),
                   f"        if {' or '.join(f'{x} is None' for x in xs)}:",
                   f"            return {fail}"]
+    elif xs:  # anything but floats (arrays, other numbers) goes by the method that converts
+        lines += [f"    if {' or '.join(f'type({x}) is not float' for x in xs)}:",
+                  f"        return {fail}"]
     for i, x in enumerate(xs):
         low, high = literal(source.low[i]), literal(source.high[i])
         lines += [f"    if not ({low} <= {x} <= {high}):", f"        {x} = repair({i}, {x})"]
@@ -288,7 +294,7 @@ def keywords(point: PointFn, slow: Callable[..., Any]) -> Callable[..., Any] | N
     """The twin of ``point`` that takes the inputs as keyword parameters: Python binds them
     with no dictionary built, checked or looked up, which is most of a scalar call's cost.
     Anything it cannot decide (another keyword, a positional argument, a value that is not a
-    plain number, a point for the array path) goes to ``slow(**the same keywords)``. None
+    float, a point for the array path) goes to ``slow(**the same keywords)``. None
     where an input's name cannot be a parameter (a Python keyword, a builtin's name)."""
     namespace = point.__globals__
     found: Callable[..., Any] | None = namespace.get("by_keywords")
