@@ -157,6 +157,8 @@ class Accelerator:
         if twin is None:
             vars(engine).pop("evaluate", None)
         else:
+            for name in ("__module__", "__name__", "__qualname__", "__doc__"):  # for help()
+                setattr(twin, name, getattr(method, name))
             vars(engine)["evaluate"] = twin
 
     def _kernel(self, n: int) -> Callable[..., int] | None:
