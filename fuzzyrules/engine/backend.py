@@ -102,6 +102,7 @@ class Accelerator:
             raise BackendError("backend 'numba' needs numba: pip install 'fuzzyrules[fast]'")
         self.point: PointFn | None = None
         self._attached: tuple[Any, Callable[..., Any]] | None = None
+        self.unattached = True  # `attach` has not been called yet
         if self.source is not None:  # with auto, the AUTO_POINTS-th scalar call switches
             switch = self._switch_points if self._auto and numba_available() else None
             self.point = self._point(None, (AUTO_POINTS, switch) if switch else None)
@@ -142,6 +143,7 @@ class Accelerator:
         """Make the keyword twin of `point` (`compiled.keywords`) ``engine``'s own
         ``evaluate``, in front of ``method``, its class's: a scalar call then costs no
         dictionary. Only once, and not where a subclass defines its own evaluate."""
+        self.unattached = False
         if self._attached is None and type(engine).evaluate is method:
             self._attached = (engine, method)
             self._install()

@@ -133,8 +133,9 @@ class Engine:
         point = self._accelerator.point
         if point is not None:
             found = point(inputs)
-            if found is not None:  # later scalar calls bind their keywords directly
-                self._accelerator.attach(self, Engine.evaluate)
+            if found is not None:
+                if self._accelerator.unattached:  # later calls bind their keywords directly
+                    self._accelerator.attach(self, Engine.evaluate)
                 return found
         values = self._ordered(inputs)
         if self._simple and all(isinstance(v, _SCALAR_TYPES) for v in values):
