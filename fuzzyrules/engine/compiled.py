@@ -204,16 +204,7 @@ def point_function(source: Source, names: tuple[str, ...], core: Callable[..., A
         lines += ["    try:", *(f"        {x} = kw[{n!r}]" for x, n in zip(xs, names, strict=True)),
                   "    except KeyError:", "        return None"]
     lines += _point_lines(source, core, "None", after, convert=True)
-    given = ", ".join(f"_P{i}_" for i in range(len(names)))
-    missing = " or ".join(f"_P{i}_ is MISSING" for i in range(len(names))) or "False"
-    passed = ", ".join(f"{n}=_P{i}_" for i, n in enumerate(names))  # names checked below
-    fallback = f"(slow(**given({given})) if {missing} else slow({passed}))"
-    named = [f"def by_keywords(*_args, {''.join(f'_P{i}_=MISSING, ' for i in range(len(names)))}"
-               "**_rest):", "    if _args or _rest:",
-               f"        return slow(*_args, **given({given}), **_rest)"]
-    if names:
-        named.append(f"    {', '.join(xs)}, = {given},")
-    named += _point_lines(source, core, fallback, after, convert=False)
+    text, passed = _twin(source, names, core, after)
     namespace: dict[str, Any] = {**(calls or {}), "core": core, "repair": repair,
                                  "no_fire": no_fire, "as_float": _as_float, "exp": math.exp,
                                  "sqrt": math.sqrt, "pow": math.pow, "NAN": math.nan,
@@ -221,12 +212,29 @@ def point_function(source: Source, names: tuple[str, ...], core: Callable[..., A
                                  "after": after[1] if after else None, "MISSING": _MISSING,
                                  "given": _given(names), "slow": None}
     exec(compile("\n".join(lines), "<fuzzyrules point>", "exec"), namespace)
-    text = "\n".join(named)
     if _plain_names(names, text.replace(passed, ""), namespace):
         text = re.sub(r"\b_P(\d+)_\b", lambda found: names[int(found[1])], text)
         exec(compile(text, "<fuzzyrules point>", "exec"), namespace)
     point: PointFn = namespace["point"]
     return point
+
+
+def _twin(source: Source, names: tuple[str, ...], core: Callable[..., Any] | None,
+          after: tuple[int, Callable[[], None]] | None) -> tuple[str, str]:
+    """The text of `keywords`' twin with the parameter ``_P{i}_`` for input i (the body's
+    x{i}, repaired in place: a later fallback passes the clipped value, which the method
+    clips to itself), and its fallback's keywords (``name=_P{i}_, ...``)."""
+    given = ", ".join(f"_P{i}_" for i in range(len(names)))
+    missing = " or ".join(f"_P{i}_ is MISSING" for i in range(len(names))) or "False"
+    passed = ", ".join(f"{n}=_P{i}_" for i, n in enumerate(names))
+    fallback = f"(slow(**given({given})) if {missing} else slow({passed}))"
+    *lines, result = _point_lines(source, core, fallback, after, convert=False)
+    lines = [re.sub(r"\bx(\d+)\b", r"_P\1_", line) for line in lines]  # the result
+    # line names the outputs in quotes: it has no x{i}
+    head = [f"def by_keywords(*_args, {''.join(f'_P{i}_=MISSING, ' for i in range(len(names)))}"
+            "**_rest):", "    if _args or _rest:",
+            f"        return slow(*_args, **given({given}), **_rest)"]
+    return "\n".join([*head, *lines, result]), passed
 
 
 def _point_lines(source: Source, core: Callable[..., Any] | None, fail: str,

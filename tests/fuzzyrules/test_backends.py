@@ -358,15 +358,21 @@ def test_scalar_calls_after_the_first_bind_their_keywords_and_answer_as_before()
     assert pickle.loads(pickle.dumps(engine)).evaluate(**POINT) == first
 
 
-def test_inputs_named_like_the_generated_code_keep_the_dictionary_path() -> None:
-    rb = fuzzyrules.loads("input x0, float on [0, 1]:\n    a = ramp(0, 1)\n"
+@pytest.mark.parametrize(("names", "twin"), [(("x1", "x0"), True), (("x0", "float"), False),
+                                              (("n0", "d0"), False)])
+def test_inputs_named_like_the_generated_code_are_evaluated_alike(names: tuple[str, str],
+                                                                 twin: bool) -> None:
+    a, b = names  # a builtin's or a generated local's name keeps the dictionary path
+    rb = fuzzyrules.loads(f"input {a}, {b} on [0, 1]:\n    t = ramp(0, 1)\n"
                           "output y : weighted_average, default 0\n"
-                          "if x0 is a and float is a then y = 2\nif x0 is not a then y = 1\n")
+                          f"if {a} is t and {b} is t then y = 2\nif {a} is not t then y = 1\n")
     engine = rb.compile(backend="numpy")
     # and = min: weight min(0.5, 0.25) for 2 and 1 - 0.5 for 1: (0.5 + 0.5) / 0.75
     for _ in range(2):
-        assert engine.evaluate(x0=0.5, float=0.25)["y"] == pytest.approx(4 / 3, rel=1e-15)
-    assert "evaluate" not in vars(engine)
+        assert engine.evaluate(**{a: 0.5, b: 0.25})["y"] == pytest.approx(4 / 3, rel=1e-15)
+    assert ("evaluate" in vars(engine)) is twin
+    _same_outcome(engine, **{a: 0.5, b: 2.0})
+    _same_outcome(engine, **{a: 0.5})
 
 
 @needs_numba
