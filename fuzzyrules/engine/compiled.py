@@ -196,45 +196,63 @@ def point_function(source: Source, names: tuple[str, ...], core: Callable[..., A
     path (which raises the proper error, or gives numpy's inf and NaN). With ``core`` None the
     source's body is written inline (plain Python: no call, no tuple of results); ``calls``
     are globals the body calls (a Mamdani output's finish); ``after`` = (n, fn) calls fn once,
-    at the n-th point decided (`auto`'s switch to numba). Its `keywords` twin takes the
-    inputs as keyword parameters instead (see there)."""
+    at the n-th point decided (`auto`'s switch to numba). Where the input names can be
+    parameters, the body is the `keywords` twin's, which ``point`` calls with the values."""
     xs = [f"x{i}" for i in range(len(names))]
     lines = ["def point(kw):", f"    if len(kw) != {len(names)}:", "        return None"]
     if names:
         lines += ["    try:", *(f"        {x} = kw[{n!r}]" for x, n in zip(xs, names, strict=True)),
                   "    except KeyError:", "        return None"]
-    lines += _point_lines(source, core, "None", after, convert=True)
-    text, passed = _twin(source, names, core, after)
+    text, result = _twin(source, names, core, after)
     namespace: dict[str, Any] = {**(calls or {}), "core": core, "repair": repair,
                                  "no_fire": no_fire, "as_float": _as_float, "exp": math.exp,
                                  "sqrt": math.sqrt, "pow": math.pow, "NAN": math.nan,
                                  "INF": math.inf, "decided": itertools.count(1),
                                  "after": after[1] if after else None, "MISSING": _MISSING,
-                                 "given": _given(names), "slow": None}
+                                 "given": _given(names), "slow": None,
+                                 "POINT": _MISSING}  # any private object marks point's calls
+    if _plain_names(names, text, namespace):
+        passed = ", ".join(f"{n}={n}" for n in names)
+        text = _INPUT.sub(lambda found: names[int(found[1])], text).replace("_PASSED_", passed)
+        exec(compile(f"{text}\n{result}", "<fuzzyrules point>", "exec"), namespace)
+        lines += _converted(xs, "None")
+        values = "".join(f"{n}={x}, " for n, x in zip(names, xs, strict=True))
+        lines.append(f"    return by_keywords({values}_from_point_=POINT)")
+    else:
+        lines += _point_lines(source, core, "None", after, convert=True)
     exec(compile("\n".join(lines), "<fuzzyrules point>", "exec"), namespace)
-    if _plain_names(names, text.replace(passed, ""), namespace):
-        text = re.sub(r"\b_P(\d+)_\b", lambda found: names[int(found[1])], text)
-        exec(compile(text, "<fuzzyrules point>", "exec"), namespace)
     point: PointFn = namespace["point"]
     return point
 
 
 def _twin(source: Source, names: tuple[str, ...], core: Callable[..., Any] | None,
           after: tuple[int, Callable[[], None]] | None) -> tuple[str, str]:
-    """The text of `keywords`' twin with the parameter ``_P{i}_`` for input i (the body's
-    x{i}, repaired in place: a later fallback passes the clipped value, which the method
-    clips to itself), and its fallback's keywords (``name=_P{i}_, ...``)."""
-    given = ", ".join(f"_P{i}_" for i in range(len(names)))
-    missing = " or ".join(f"_P{i}_ is MISSING" for i in range(len(names))) or "False"
-    passed = ", ".join(f"{n}=_P{i}_" for i, n in enumerate(names))
-    fallback = f"(slow(**given({given})) if {missing} else slow({passed}))"
+    """The text of `keywords`' twin but its last line, and that line (it quotes the outputs'
+    names). Input i is the parameter x{i} until `point_function` names it, and ``_PASSED_``
+    stands for its fallback's keywords; an input is repaired in place, so a later fallback
+    passes the clipped value, which the method clips to itself. Called by ``point``
+    (``_from_point_=POINT``), the twin returns None where it cannot decide."""
+    xs = [f"x{i}" for i in range(len(names))]
+    missing = " or ".join(f"{x} is MISSING" for x in xs) or "False"
+    fallback = f"(None if _from_point_ is POINT else slow(**given({', '.join(xs)})) " \
+               f"if {missing} else slow(_PASSED_))"
     *lines, result = _point_lines(source, core, fallback, after, convert=False)
-    lines = [re.sub(r"\bx(\d+)\b", r"_P\1_", line) for line in lines]  # the result
-    # line names the outputs in quotes: it has no x{i}
-    head = [f"def by_keywords(*_args, {''.join(f'_P{i}_=MISSING, ' for i in range(len(names)))}"
-            "**_rest):", "    if _args or _rest:",
-            f"        return slow(*_args, **given({given}), **_rest)"]
-    return "\n".join([*head, *lines, result]), passed
+    head = [f"def by_keywords(*_args, {''.join(f'{x}=MISSING, ' for x in xs)}"
+            "_from_point_=None, **_rest):",
+            "    if _args or _rest or _from_point_ is not None and _from_point_ is not POINT:",
+            "        if _from_point_ is not None:  # a caller's own keyword of that name",
+            "            _rest['_from_point_'] = _from_point_",
+            f"        return slow(*_args, **given({', '.join(xs)}), **_rest)"]
+    return "\n".join([*head, *lines]), result
+
+
+def _converted(xs: list[str], fail: str) -> list[str]:
+    """Statements making the inputs x0.. floats (`_as_float`), ``return fail`` if one is not
+    a number."""
+    return [f"    if {' or '.join(f'type({x}) is not float' for x in xs)}:",
+            *(f"        {x} = as_float({x})" for x in xs),
+            f"        if {' or '.join(f'{x} is None' for x in xs)}:",
+            f"            return {fail}"] if xs else []
 
 
 def _point_lines(source: Source, core: Callable[..., Any] | None, fail: str,
@@ -246,11 +264,8 @@ def _point_lines(source: Source, core: Callable[..., Any] | None, fail: str,
     xs = [f"x{i}" for i in range(source.inputs)]
     tup = "".join(f"{x}, " for x in xs)
     lines = []
-    if xs and convert:
-        lines += [f"    if {' or '.join(f'type({x}) is not float' for x in xs)}:",
-                  *(f"        {x} = as_float({x})" for x in xs),
-                  f"        if {' or '.join(f'{x} is None' for x in xs)}:",
-                  f"            return {fail}"]
+    if convert:
+        lines += _converted(xs, fail)
     elif xs:  # anything but floats (arrays, other numbers) goes by the method that converts
         lines += [f"    if {' or '.join(f'type({x}) is not float' for x in xs)}:",
                   f"        return {fail}"]
@@ -279,6 +294,7 @@ class _Missing:
 
 _MISSING = _Missing()
 _IDENTIFIER = re.compile(r"\b[A-Za-z_]\w*\b")
+_INPUT = re.compile(r"\bx(\d+)\b")
 
 
 def _given(names: tuple[str, ...]) -> Callable[..., dict[str, Any]]:
@@ -291,9 +307,10 @@ def _given(names: tuple[str, ...]) -> Callable[..., dict[str, Any]]:
 
 
 def _plain_names(names: tuple[str, ...], text: str, namespace: Mapping[str, Any]) -> bool:
-    """Whether every input name can be a parameter of ``text``: an identifier that is no
-    keyword, builtin, global or other name of the generated code."""
-    taken = set(_IDENTIFIER.findall(text)) | set(namespace) | set(dir(builtins))
+    """Whether every input name can be a parameter of ``text`` in place of x0..: an
+    identifier that is no keyword, builtin, global or other name of the generated code."""
+    inputs = {f"x{i}" for i in range(len(names))}
+    taken = (set(_IDENTIFIER.findall(text)) - inputs) | set(namespace) | set(dir(builtins))
     return len(set(names)) == len(names) and all(
         n.isidentifier() and not keyword.iskeyword(n) and n not in taken for n in names)
 

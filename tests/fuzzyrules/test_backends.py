@@ -351,7 +351,7 @@ def test_scalar_calls_after_the_first_bind_their_keywords_and_answer_as_before()
     for changed in [{"obstacle": np.float32(0.25)}, {"danger": 1}, {"free": np.array(0.5)},
                     {"target": 2.0}, {"target": -0.5}, {"free": np.array([0.1, 0.5])},
                     {"obstacle": math.nan}, {"danger": math.inf}, {"free": "0.3"},
-                    {"speed": 1.0}]:
+                    {"speed": 1.0}, {"_from_point_": True}]:
         _same_outcome(engine, **{**POINT, **changed})
     _same_outcome(engine, **{k: v for k, v in POINT.items() if k != "free"})
     _same_outcome(engine, 0.2, **POINT)
