@@ -240,7 +240,7 @@ def _twin(source: Source, names: tuple[str, ...], core: Callable[..., Any] | Non
     head = [f"def by_keywords(*_args, {''.join(f'{x}=MISSING, ' for x in xs)}"
             "_from_point_=None, **_rest):",
             "    if _args or _rest or _from_point_ is not None and _from_point_ is not POINT:",
-            "        if _from_point_ is not None:  # a caller's own keyword of that name",
+            "        if _from_point_ is not None:",  # the caller's own keyword of that name
             "            _rest['_from_point_'] = _from_point_",
             f"        return slow(*_args, **given({', '.join(xs)}), **_rest)"]
     return "\n".join([*head, *lines]), result

@@ -358,7 +358,8 @@ def test_scalar_calls_after_the_first_bind_their_keywords_and_answer_as_before()
     assert pickle.loads(pickle.dumps(engine)).evaluate(**POINT) == first
 
 
-@pytest.mark.parametrize(("names", "twin"), [(("x1", "x0"), True), (("x0", "float"), False),
+@pytest.mark.parametrize(("names", "twin"), [(("x1", "x0"), True), (("a", "s"), True),
+                                              (("x0", "float"), False),
                                               (("n0", "d0"), False)])
 def test_inputs_named_like_the_generated_code_are_evaluated_alike(names: tuple[str, str],
                                                                  twin: bool) -> None:
