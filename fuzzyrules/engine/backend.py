@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import os
 import threading
+import types
 import warnings
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
@@ -27,6 +28,7 @@ import numpy as np
 from .codegen import Source, Unsupported, generate
 from .compiled import (
     PointFn,
+    keywords,
     numba_available,
     numba_module,
     point_function,
@@ -99,6 +101,8 @@ class Accelerator:
         if backend == "numba" and not numba_available():
             raise BackendError("backend 'numba' needs numba: pip install 'fuzzyrules[fast]'")
         self.point: PointFn | None = None
+        self._attached: tuple[Any, Callable[..., Any]] | None = None
+        self.unattached = True  # `attach` has not been called yet
         if self.source is not None:  # with auto, the AUTO_POINTS-th scalar call switches
             switch = self._switch_points if self._auto and numba_available() else None
             self.point = self._point(None, (AUTO_POINTS, switch) if switch else None)
@@ -128,10 +132,36 @@ class Accelerator:
             self.kernel = table_module().kernel
             if self._names is not None:
                 self.point = table_point_function(self.tables, self._names, self.kernel)
+            self._install()
             return
         module = numba_module(self.source)
         self.point = self._point(module.core) or self.point
         self.kernel = module.kernel
+        self._install()
+
+    def attach(self, engine: Any, method: Callable[..., Any]) -> None:
+        """Make the keyword twin of `point` (`compiled.keywords`) ``engine``'s own
+        ``evaluate``, in front of ``method``, its class's: a scalar call then costs no
+        dictionary. Only once, and not where a subclass defines its own evaluate."""
+        self.unattached = False
+        if self._attached is None and type(engine).evaluate is method:
+            self._attached = (engine, method)
+            self._install()
+
+    def _install(self) -> None:
+        """(Re)place the attached engine's keyword twin after `point` changed (numba's
+        core); the table kernel's point has none, so the class's method serves again."""
+        if self._attached is None:
+            return
+        engine, method = self._attached
+        twin = None if self.point is None else keywords(self.point,
+                                                          types.MethodType(method, engine))
+        if twin is None:
+            vars(engine).pop("evaluate", None)
+        else:
+            for name in ("__module__", "__name__", "__qualname__", "__doc__"):  # for help()
+                setattr(twin, name, getattr(method, name))
+            vars(engine)["evaluate"] = twin
 
     def _kernel(self, n: int) -> Callable[..., int] | None:
         if self.kernel is None and self._auto:
