@@ -15,6 +15,7 @@ the rule base at all.
 
 from __future__ import annotations
 
+import functools
 import os
 import threading
 import types
@@ -27,13 +28,17 @@ import numpy as np
 
 from .codegen import Source, Unsupported, generate
 from .compiled import (
+    ActivationsFn,
     PointFn,
+    ValuesFn,
+    activations_function,
     keywords,
     numba_available,
     numba_module,
     point_function,
     table_module,
     table_point_function,
+    values_function,
 )
 from .consequents import Consequents
 from .mamdani_point import mamdani_point
@@ -84,6 +89,7 @@ class Accelerator:
         self.threads = threads or os.cpu_count() or 1
         self._names = tuple(v.name for v in rb.inputs) if plain else None
         self._repair, self._no_fire = repair, no_fire
+        self._weights = [rule.weight for rule in rb.rules]
         self._seen = 0
         self._lock = threading.Lock()
         self.kernel: Callable[..., int] | None = None
@@ -101,11 +107,15 @@ class Accelerator:
         if backend == "numba" and not numba_available():
             raise BackendError("backend 'numba' needs numba: pip install 'fuzzyrules[fast]'")
         self.point: PointFn | None = None
+        # an engine with input arrays takes one point as a list of floats (`values_function`)
+        self.values: ValuesFn | None = None
+        self._plain = plain
         self._attached: tuple[Any, Callable[..., Any]] | None = None
         self.unattached = True  # `attach` has not been called yet
         if self.source is not None:  # with auto, the AUTO_POINTS-th scalar call switches
             switch = self._switch_points if self._auto and numba_available() else None
             self.point = self._point(None, (AUTO_POINTS, switch) if switch else None)
+            self.values = self._values(None, (AUTO_POINTS, switch) if switch else None)
         elif self._names is not None:
             self.point = mamdani_point(rb, consequents, self._names, repair, no_fire)
         if backend == "numba":
@@ -126,16 +136,32 @@ class Accelerator:
         return point_function(self.source, self._names, core, self._repair, self._no_fire,
                               after=after)
 
+    @functools.cached_property
+    def activations(self) -> ActivationsFn | None:
+        """One point's rule activations without arrays (`compiled.activations_function`),
+        generated on first use: compiling the body once more would slow every compile()."""
+        if self.source is None or not self.source.strengths:
+            return None
+        return activations_function(self.source, self._weights, self._repair)
+
+    def _values(self, core: Callable[..., Any] | None,
+                after: tuple[int, Callable[[], None]] | None = None) -> ValuesFn | None:
+        if self.source is None or self._plain:
+            return None
+        return values_function(self.source, core, self._repair, self._no_fire, after=after)
+
     def _load(self) -> None:
         assert self.source is not None
         if self.tables is not None:
             self.kernel = table_module().kernel
             if self._names is not None:
                 self.point = table_point_function(self.tables, self._names, self.kernel)
+            self.values = None  # past a few hundred rules, one column through the kernel
             self._install()
             return
         module = numba_module(self.source)
         self.point = self._point(module.core) or self.point
+        self.values = self._values(module.core) or self.values
         self.kernel = module.kernel
         self._install()
 

@@ -63,6 +63,7 @@ class Source:
     low: tuple[float, ...]
     high: tuple[float, ...]
     strict: tuple[bool, ...]
+    strengths: tuple[str, ...] = ()  # each rule's degree after the body, for activations
 
     def module(self, header: str) -> str:
         """A module defining ``core`` and ``kernel``, decorated by ``header``'s ``*_jit``."""
@@ -212,14 +213,15 @@ def generate(rb: RuleBase, consequents: Consequents) -> Source:
         num = [sums[o.const], *(f"{sums[col]} * x{i}" for col, i in o.coefs)]
         lines += [f"n{k} = " + " + ".join(num), f"d{k} = {sums[o.den]}"]
         outputs.append(Output(o.name, o.average, o.default, o.clip))
-    return source(rb, lines, outputs)
+    return source(rb, lines, outputs, strengths)
 
 
-def source(rb: RuleBase, body: list[str], outputs: list[Output]) -> Source:
+def source(rb: RuleBase, body: list[str], outputs: list[Output],
+           strengths: list[str] | None = None) -> Source:
     """A `Source` of ``body`` with ``rb``'s input bounds (finite ones for `outside allow`)."""
     return Source(tuple(body), len(rb.inputs), tuple(outputs),
                   tuple(-_LARGEST if v.outside == "allow" else v.universe.low
                         for v in rb.inputs),
                   tuple(_LARGEST if v.outside == "allow" else v.universe.high
                         for v in rb.inputs),
-                  tuple(v.outside == "error" for v in rb.inputs))
+                  tuple(v.outside == "error" for v in rb.inputs), tuple(strengths or ()))

@@ -38,7 +38,10 @@ from .scalar_forms import literal
 from .tables import Tables
 
 __all__ = [
+    "ActivationsFn",
     "PointFn",
+    "ValuesFn",
+    "activations_function",
     "keywords",
     "numba_available",
     "numba_key",
@@ -47,9 +50,12 @@ __all__ = [
     "point_function",
     "table_module",
     "table_point_function",
+    "values_function",
 ]
 
 PointFn = Callable[[Mapping[str, Any]], "dict[str, float] | None"]
+ValuesFn = Callable[[list[float]], "dict[str, float] | None"]
+ActivationsFn = Callable[[list[float]], "list[float] | None"]
 _SCALARS = (float, int, np.floating, np.integer)
 
 # error_model="numpy": a division by zero gives inf or NaN as in numpy, never an exception
@@ -186,6 +192,11 @@ def inlined(body: Sequence[str]) -> list[str]:
     return lines
 
 
+# what every generated point function's body may call
+_GLOBALS: dict[str, Any] = {"as_float": _as_float, "exp": math.exp, "sqrt": math.sqrt,
+                            "pow": math.pow, "NAN": math.nan, "INF": math.inf}
+
+
 def point_function(source: Source, names: tuple[str, ...], core: Callable[..., Any] | None,
                    repair: Callable[[int, float], float],
                    no_fire: Callable[[int, tuple[float, ...]], None],
@@ -204,10 +215,8 @@ def point_function(source: Source, names: tuple[str, ...], core: Callable[..., A
         lines += ["    try:", *(f"        {x} = kw[{n!r}]" for x, n in zip(xs, names, strict=True)),
                   "    except KeyError:", "        return None"]
     text, result = _twin(source, names, core, after)
-    namespace: dict[str, Any] = {**(calls or {}), "core": core, "repair": repair,
-                                 "no_fire": no_fire, "as_float": _as_float, "exp": math.exp,
-                                 "sqrt": math.sqrt, "pow": math.pow, "NAN": math.nan,
-                                 "INF": math.inf, "decided": itertools.count(1),
+    namespace: dict[str, Any] = {**(calls or {}), **_GLOBALS, "core": core, "repair": repair,
+                                 "no_fire": no_fire, "decided": itertools.count(1),
                                  "after": after[1] if after else None, "MISSING": _MISSING,
                                  "given": _given(names), "slow": None,
                                  "POINT": _MISSING}  # any private object marks point's calls
@@ -223,6 +232,23 @@ def point_function(source: Source, names: tuple[str, ...], core: Callable[..., A
     exec(compile("\n".join(lines), "<fuzzyrules point>", "exec"), namespace)
     point: PointFn = namespace["point"]
     return point
+
+
+def values_function(source: Source, core: Callable[..., Any] | None,
+                    repair: Callable[[int, float], float],
+                    no_fire: Callable[[int, tuple[float, ...]], None],
+                    after: tuple[int, Callable[[], None]] | None = None) -> ValuesFn:
+    """``values(xs) -> outputs | None``: `point_function` for one point given as the list of
+    the rule base's scalar inputs in order, an input array's cells row by row: how an engine
+    whose inputs include arrays takes a point (each array at its declared shape)."""
+    xs = "".join(f"x{i}, " for i in range(source.inputs))
+    lines = ["def values(xs):", f"    ({xs}) = xs",
+             *_point_lines(source, core, "None", after, convert=True)]
+    namespace = {**_GLOBALS, "core": core, "repair": repair, "no_fire": no_fire,
+                 "decided": itertools.count(1), "after": after[1] if after else None}
+    exec(compile("\n".join(lines), "<fuzzyrules values>", "exec"), namespace)
+    values: ValuesFn = namespace["values"]
+    return values
 
 
 def _twin(source: Source, names: tuple[str, ...], core: Callable[..., Any] | None,
@@ -269,9 +295,7 @@ def _point_lines(source: Source, core: Callable[..., Any] | None, fail: str,
     elif xs:  # anything but floats (arrays, other numbers) goes by the method that converts
         lines += [f"    if {' or '.join(f'type({x}) is not float' for x in xs)}:",
                   f"        return {fail}"]
-    for i, x in enumerate(xs):
-        low, high = literal(source.low[i]), literal(source.high[i])
-        lines += [f"    if not ({low} <= {x} <= {high}):", f"        {x} = repair({i}, {x})"]
+    lines += _bounded(source)
     nd = "".join(f"n{k}, d{k}, " for k in range(len(source.outputs)))
     evaluate = [f"({nd}) = core({tup})"] if core is not None else inlined(source.body)
     evaluate = evaluate or ["pass"]  # no rules and no outputs: nothing to compute
@@ -283,6 +307,34 @@ def _point_lines(source: Source, core: Callable[..., Any] | None, fail: str,
         lines += [f"    if next(decided) == {after[0]}:", "        after()"]
     items = ", ".join(f"{o.name!r}: v{k}" for k, o in enumerate(source.outputs))
     return [*lines, f"    return {{{items}}}"]
+
+
+def _bounded(source: Source) -> list[str]:
+    """Statements repairing each input x0.. outside its universe (`Engine._repair`)."""
+    lines = []
+    for i in range(source.inputs):
+        low, high = literal(source.low[i]), literal(source.high[i])
+        lines += [f"    if not ({low} <= x{i} <= {high}):", f"        x{i} = repair({i}, x{i})"]
+    return lines
+
+
+def activations_function(source: Source, weights: Sequence[float],
+                         repair: Callable[[int, float], float]) -> ActivationsFn:
+    """``activations(xs) -> [weight x degree per rule] | None``: one point's rule activations
+    as `values_function` takes the point, or None where the arithmetic raised (the array
+    path gives numpy's inf and NaN)."""
+    xs = "".join(f"x{i}, " for i in range(source.inputs))
+    terms = ", ".join(s if w == 1.0 else f"{literal(w)} * {s}"  # x * 1.0 is x
+                      for s, w in zip(source.strengths, weights, strict=True))
+    lines = ["def activations(xs):", f"    ({xs}) = xs", *_converted(
+        [f"x{i}" for i in range(source.inputs)], "None"), *_bounded(source),
+        "    try:", *(f"        {s}" for s in source.body),
+        "    except (ArithmeticError, ValueError):", "        return None",
+        f"    return [{terms}]"]
+    namespace = {**_GLOBALS, "repair": repair}
+    exec(compile("\n".join(lines), "<fuzzyrules activations>", "exec"), namespace)
+    activations: ActivationsFn = namespace["activations"]
+    return activations
 
 
 class _Missing:

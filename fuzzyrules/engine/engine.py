@@ -140,6 +140,12 @@ class Engine:
         values = self._ordered(inputs)
         if self._simple and all(isinstance(v, _SCALAR_TYPES) for v in values):
             return self._evaluate_point([float(v) for v in values])
+        by_values = self._accelerator.values  # input arrays, each at its declared shape
+        flat = None if by_values is None else self._point_of(values)
+        if by_values is not None and flat is not None:
+            found = by_values(flat)
+            if found is not None:
+                return found
         buffer, shape = self._matrix(values)
         n = buffer.shape[1]
         compiled = self._accelerator.run(buffer)
@@ -168,6 +174,22 @@ class Engine:
             raise InputError("FR501", f"missing input{'s' if len(missing) > 1 else ''} "
                              f"{_names(missing)}")
         return [inputs[name] for name in self._inputs]
+
+    def _point_of(self, values: list[Any]) -> list[float] | None:
+        """One point's scalar inputs as floats, an input array's cells row by row, when every
+        array is a float array of its declared shape and every other input a number; else
+        None (a batch)."""
+        flat: list[float] = []
+        for arg, v in zip(self._arguments, values, strict=True):
+            if not arg.shape:
+                if not isinstance(v, _SCALAR_TYPES):
+                    return None
+                flat.append(float(v))
+            elif type(v) is np.ndarray and v.shape == arg.shape and v.dtype.kind == "f":
+                flat += v.ravel().tolist()
+            else:
+                return None
+        return flat
 
     def _evaluate_point(self, x: list[float]) -> dict[str, Any]:
         low, high = self._low_list, self._high_list
@@ -292,7 +314,14 @@ class Engine:
 
         What `explain` reports for people, as one array for programs.
         """
-        buffer, shape = self._matrix(self._ordered(inputs))
+        values = self._ordered(inputs)
+        by_point = self._accelerator.activations
+        flat = None if by_point is None else self._point_of(values)
+        if by_point is not None and flat is not None:  # one point: no arrays until the last
+            found = by_point(flat)
+            if found is not None:
+                return np.array(found)
+        buffer, shape = self._matrix(values)
         block = buffer[:len(self._scalars)]
         self._check(block, 0, shape)
         degrees = self._general.degrees(block) * self._weights[:, None]

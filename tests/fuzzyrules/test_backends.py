@@ -69,6 +69,19 @@ def test_point_path_agrees_with_numpy_on_random_systems(system: System, seed: in
         _close({k: np.asarray([v]) for k, v in got.items()}, want)
 
 
+@settings(max_examples=40)
+@given(systems(), st.integers(0, 2**32 - 1))
+def test_one_point_s_activations_are_the_batch_s(system: System, seed: int) -> None:
+    # one point's activations come from generated Python; the same as numpy's for a batch
+    engine = fuzzyrules.loads(system.rules_text).compile(backend="numpy")
+    points = _points(system, seed, 8)
+    for j in range(8):
+        got = engine.activations(**{k: float(v[j]) for k, v in points.items()})
+        want = engine.activations(**{k: v[j:j + 1] for k, v in points.items()})[:, 0]
+        assert got.shape == want.shape
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-300)
+
+
 @needs_numba
 @settings(max_examples=25, deadline=None)
 @given(systems(), st.integers(0, 2**32 - 1))
@@ -147,6 +160,32 @@ def test_input_arrays_and_shipped_rule_bases_match_numpy(backend: str) -> None:
         inputs = {name: rng.uniform(0, 1, (7, *shape)) for name, shape in
                   engine.input_shapes.items()}
         _close(engine.evaluate(**inputs), reference.evaluate(**inputs))
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_input_arrays_at_their_declared_shape_are_one_point(backend: str) -> None:
+    # taken without arrays: floats, the batch of that one point's numbers, clipped alike
+    rng = np.random.default_rng(4)
+    for name in ("heading", "linguistic"):
+        engine = fuzzyrules.load(ROOT / "robot" / "rulebases" / f"{name}.rules").compile(
+            backend=backend)
+        for _ in range(40):  # beyond the universes on both sides: clipped
+            point = {k: rng.uniform(-0.2, 1.2, shape) for k, shape in
+                     engine.input_shapes.items()}
+            got = engine.evaluate(**point)
+            assert all(type(v) is float for v in got.values())
+            batch = engine.evaluate(**{k: v[None] for k, v in point.items()})
+            _close(got, {k: v[0] for k, v in batch.items()})
+    heading = fuzzyrules.load(ROOT / "robot" / "rulebases" / "heading.rules").compile(
+        backend=backend)
+    value = np.zeros((5, 5))
+    value[3, 0] = 1.0  # only rule A4 fires: phi = MEDIUM, 45 degrees
+    assert heading.evaluate(value=value)["phi"] == pytest.approx(math.pi / 4, rel=1e-15)
+    value[2, 1] = np.nan
+    with pytest.raises(InputError, match=r"input 'value\[2,1\]' is NaN; inputs must be"):
+        heading.evaluate(value=value)
+    with pytest.raises(InputError, match="must have shape"):  # still the batch path's check
+        heading.evaluate(value=np.zeros((5, 4)))
 
 
 def test_a_backend_is_chosen_by_name_and_numba_refuses_what_it_cannot_compile() -> None:
