@@ -273,12 +273,13 @@ def _twin(source: Source, names: tuple[str, ...], core: Callable[..., Any] | Non
 
 
 def _converted(xs: list[str], fail: str) -> list[str]:
-    """Statements making the inputs x0.. floats (`_as_float`), ``return fail`` if one is not
-    a number."""
-    return [f"    if {' or '.join(f'type({x}) is not float' for x in xs)}:",
-            *(f"        {x} = as_float({x})" for x in xs),
-            f"        if {' or '.join(f'{x} is None' for x in xs)}:",
-            f"            return {fail}"] if xs else []
+    """Statements making the inputs x0.. floats (`_as_float`), ``return fail`` at the first
+    that is not a number."""
+    lines = [f"    if {' or '.join(f'type({x}) is not float' for x in xs)}:"] if xs else []
+    for x in xs:  # an array (a batch) returns at the first input, with no more conversions
+        lines += [f"        {x} = as_float({x})", f"        if {x} is None:",
+                  f"            return {fail}"]
+    return lines
 
 
 def _point_lines(source: Source, core: Callable[..., Any] | None, fail: str,
