@@ -12,6 +12,7 @@ let the numpy path raise the exact error. What the forms cannot express raises `
 
 from __future__ import annotations
 
+import math
 import sys
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -64,20 +65,28 @@ class Source:
     high: tuple[float, ...]
     strict: tuple[bool, ...]
     strengths: tuple[str, ...] = ()  # each rule's degree after the body, for activations
+    # body lines numba compiles otherwise: (line, statement), the same numbers (`plateau`)
+    compiled_lines: tuple[tuple[int, str], ...] = ()
 
     def module(self, header: str) -> str:
         """A module defining ``core`` and ``kernel``, decorated by ``header``'s ``*_jit``."""
         xs = ", ".join(f"x{i}" for i in range(self.inputs))
         nd = "".join(f"n{k}, d{k}, " for k in range(len(self.outputs)))
-        lines = [header, "", "", "@core_jit", f"def core({xs}):"]
-        lines += [f"    {s}" for s in self.body]
+        body = list(self.body)
+        for line, statement in self.compiled_lines:
+            body[line] = statement
+        lines = [header, "", ""]
+        if self.compiled_lines:
+            lines += [*_PLATEAU, ""]
+        lines += ["@core_jit", f"def core({xs}):"]
+        lines += [f"    {s}" for s in body]
         lines += [f"    return ({nd})", ""]
         arrays = ", ".join([*(f"a{i}" for i in range(self.inputs)),
                             *(f"o{k}" for k in range(len(self.outputs)))])
         lines += ["", "@kernel_jit", f"def kernel({arrays}, start, stop):", "    bad = 0",
                   "    for j in range(start, stop):"]
         lines += [f"        {s}" for s in self._clipped_inputs()]
-        lines += [f"        {s}" for s in self.body]
+        lines += [f"        {s}" for s in body]
         for k, out in enumerate(self.outputs):
             lines += [f"        {s}" for s in finish_lines(k, out, f"o{k}[j]", "bad += 1")]
         lines += ["    return bad", ""]
@@ -93,6 +102,16 @@ class Source:
             lines += ["        bad += 1", "        continue",
                       f"    x{i} = {low} if x{i} < {low} else {high}"]
         return lines
+
+
+# A triangle's or trapezoid's degree (finite a < b <= c < d) as the point path's
+# conditional form computes it (`scalar_forms`), but with both sides divided first and the
+# tests joined by bitwise operators, so the compiled kernel selects rather than branches:
+# the same numbers, and no branch to mispredict where points fall at random across terms.
+_PLATEAU = ["@core_jit", "def plateau(x, a, b, c, d, rise, fall):",
+            "    v = (x - a) / rise if x < b else (d - x) / fall",
+            "    v = 1.0 if (b <= x) & (x <= c) else v",
+            "    return 0.0 if (x < a) | (x > d) else v", ""]
 
 
 def finish_lines(k: int, out: Output, target: str, no_fire: str) -> list[str]:
@@ -113,6 +132,7 @@ class _Builder:
         self.index = {v.name: i for i, v in enumerate(rb.inputs)}
         self.lines: list[str] = []
         self.named: dict[str, str] = {}
+        self.compiled: list[tuple[int, str]] = []  # `Source.compiled_lines`
 
     def fresh(self, prefix: str, expr: str) -> str:
         """A local holding ``expr``, shared by every equal expression (rules of a grid share
@@ -133,7 +153,18 @@ class _Builder:
         form = membership_form(term.family, x, term.params)
         if form is None:
             raise Unsupported(f"the {term.family} family")
-        return self.fresh("m", form)
+        known = form in self.named
+        local = self.fresh("m", form)
+        if not known and term.family in ("triangle", "trapezoid"):
+            corners = (term.params if term.family == "trapezoid"
+                       else (term.params[0], term.params[1], term.params[1], term.params[2]))
+            low, rise_end, fall_start, high = corners
+            if math.isfinite(low) and math.isfinite(high) and low < rise_end \
+                    and fall_start < high:
+                args = ", ".join(literal(v) for v in (*corners, rise_end - low,
+                                                      high - fall_start))
+                self.compiled.append((len(self.lines) - 1, f"{local} = plateau({x}, {args})"))
+        return local
 
     def hedged(self, degree: str, hedges: tuple[str, ...]) -> str:
         for hedge in reversed(hedges):
@@ -213,15 +244,17 @@ def generate(rb: RuleBase, consequents: Consequents) -> Source:
         num = [sums[o.const], *(f"{sums[col]} * x{i}" for col, i in o.coefs)]
         lines += [f"n{k} = " + " + ".join(num), f"d{k} = {sums[o.den]}"]
         outputs.append(Output(o.name, o.average, o.default, o.clip))
-    return source(rb, lines, outputs, strengths)
+    return source(rb, lines, outputs, strengths, builder.compiled)
 
 
 def source(rb: RuleBase, body: list[str], outputs: list[Output],
-           strengths: list[str] | None = None) -> Source:
+           strengths: list[str] | None = None,
+           compiled: list[tuple[int, str]] | None = None) -> Source:
     """A `Source` of ``body`` with ``rb``'s input bounds (finite ones for `outside allow`)."""
     return Source(tuple(body), len(rb.inputs), tuple(outputs),
                   tuple(-_LARGEST if v.outside == "allow" else v.universe.low
                         for v in rb.inputs),
                   tuple(_LARGEST if v.outside == "allow" else v.universe.high
                         for v in rb.inputs),
-                  tuple(v.outside == "error" for v in rb.inputs), tuple(strengths or ()))
+                  tuple(v.outside == "error" for v in rb.inputs), tuple(strengths or ()),
+                  tuple(compiled or ()))

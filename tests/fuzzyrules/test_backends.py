@@ -83,6 +83,28 @@ def test_one_point_s_activations_are_the_batch_s(system: System, seed: int) -> N
 
 
 @needs_numba
+def test_compiled_triangles_and_trapezoids_give_the_point_path_s_numbers() -> None:
+    # numba takes them without branches (`codegen._PLATEAU`): the point path's arithmetic,
+    # so its numbers bit for bit, at every corner and just beside it
+    rb = fuzzyrules.loads(
+        "input x on [0, 1]:\n    a = trapezoid(0.1, 0.4, 0.6, 0.9)\n"
+        "    b = triangle(0.2, 0.5, 0.7)\n    c = trapezoid(0, 0, 0.3, 0.5)\n"  # a shoulder
+        "input y on [0, 1]:\n    a = triangle(0, 0.5, 1)\n"
+        "output z : weighted_average, default 0\nand = min\nor = max\n"
+        "if x is a and y is a then z = 1\nif x is b or y is a then z = 2 * x - y\n"
+        "if x is c then z = -1\n")
+    python, compiled = rb.compile(backend="numpy"), rb.compile(backend="numba")
+    corners = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.9, 1.0]
+    xs = np.clip([*corners, *(np.nextafter(v, 2.0 * side) for v in corners for side in (-1, 1)),
+                  *np.random.default_rng(8).random(100)], 0.0, 1.0)
+    ys = np.resize([0.0, 0.25, 0.5, np.nextafter(0.5, 1.0), 1.0], xs.size)
+    batch = compiled.evaluate(x=xs, y=ys)["z"]
+    for k, (x, y) in enumerate(zip(xs.tolist(), ys.tolist(), strict=True)):
+        want = python.evaluate(x=x, y=y)["z"]
+        assert compiled.evaluate(x=x, y=y)["z"] == want == batch[k], (x, y)
+
+
+@needs_numba
 @settings(max_examples=25, deadline=None)
 @given(systems(), st.integers(0, 2**32 - 1))
 def test_numba_kernel_agrees_with_numpy_on_random_systems(system: System, seed: int) -> None:
