@@ -290,7 +290,8 @@ class _ColourTable:
     frame is one lookup per pixel: a colour table, as robot-soccer vision on the NAO has long
     segmented. It is filled by the palette's own `_Classifier`, 65,536 colours at a time
     (about 0.1 s, once per palette), so its labels are the classifier's bit for bit. A pixel's
-    index is its bytes R, G, B, 0 read as one little-endian uint32, R + 256 G + 65536 B."""
+    index is its bytes R, G, B, 0 read as one little-endian uint32 (on any machine),
+    R + 256 G + 65536 B."""
 
     labels: ByteArray  # (2**24,)
 
@@ -309,7 +310,7 @@ class _ColourTable:
         h, w = rgb.shape[:2]
         rgba, index = _table_scratch((h, w))
         cv2.cvtColor(rgb, cv2.COLOR_RGB2RGBA, dst=rgba)  # alpha 255: masked off below
-        np.bitwise_and(rgba.view(np.uint32).reshape(h, w), _RGB_BITS, out=index)
+        np.bitwise_and(rgba.view("<u4").reshape(h, w), _RGB_BITS, out=index)
         return self.labels.take(index)
 
 
