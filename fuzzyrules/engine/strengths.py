@@ -234,7 +234,8 @@ class _Factors:
             items.append((FAMILIES[term.family], i, term.params))
         hedged: list[tuple[int, int, tuple[str, ...]]] = []
         sequence: dict[int, list[int]] = {}
-        # each term's literals together, as the rules were once multiplied term by term
+        # term by term, each term's literals in rule base order: this order of the products
+        # fixes their rounding
         for term_row in term_rows.values():
             for row, hedges, rules in uses:
                 if row != term_row:
