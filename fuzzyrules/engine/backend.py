@@ -41,6 +41,7 @@ from .compiled import (
     values_function,
 )
 from .consequents import Consequents
+from .mamdani_kernel import mamdani_source
 from .mamdani_point import mamdani_point
 from .membership import FloatArray
 from .tables import Tables, build_tables
@@ -95,14 +96,22 @@ class Accelerator:
         self.kernel: Callable[..., int] | None = None
         self.source: Source | None = None
         self.tables: Tables | None = None
+        self._definitions = ""  # what a Mamdani kernel's body reads (`mamdani_kernel`)
         try:
             self.source = generate(rb, consequents)
         except Unsupported as e:
-            if backend == "numba":
+            refusal = e
+            if any(o.mamdani for o in consequents.outputs):
+                try:
+                    self.source, self._definitions = mamdani_source(rb, consequents)
+                except Unsupported as why:
+                    refusal = why
+            if self.source is None and backend == "numba":
                 raise BackendError(f"backend 'numba' cannot compile this rule base: it uses "
-                                   f"{e}, which only the numpy backend evaluates") from None
+                                   f"{refusal}, which only the numpy backend evaluates"
+                                   ) from None
         self._auto = backend == "auto" and self.source is not None
-        if self.source is not None and len(rb.rules) > NUMBA_RULES:
+        if self.source is not None and not self._definitions and len(rb.rules) > NUMBA_RULES:
             self.tables = build_tables(rb, consequents, self.source)
         if backend == "numba" and not numba_available():
             raise BackendError("backend 'numba' needs numba: pip install 'fuzzyrules[fast]'")
@@ -112,7 +121,8 @@ class Accelerator:
         self._plain = plain
         self._attached: tuple[Any, Callable[..., Any]] | None = None
         self.unattached = True  # `attach` has not been called yet
-        if self.source is not None:  # with auto, the AUTO_POINTS-th scalar call switches
+        # with auto, the AUTO_POINTS-th scalar call switches (a Mamdani one: the next batch)
+        if self.source is not None and not self._definitions:
             switch = self._switch_points if self._auto and numba_available() else None
             self.point = self._point(None, (AUTO_POINTS, switch) if switch else None)
             self.values = self._values(None, (AUTO_POINTS, switch) if switch else None)
@@ -131,8 +141,8 @@ class Accelerator:
 
     def _point(self, core: Callable[..., Any] | None,
                after: tuple[int, Callable[[], None]] | None = None) -> PointFn | None:
-        if self.source is None or self._names is None:
-            return None
+        if self.source is None or self._names is None or (self._definitions and core is None):
+            return None  # a Mamdani body inline needs `mamdani_point`'s calls
         return point_function(self.source, self._names, core, self._repair, self._no_fire,
                               after=after)
 
@@ -146,7 +156,7 @@ class Accelerator:
 
     def _values(self, core: Callable[..., Any] | None,
                 after: tuple[int, Callable[[], None]] | None = None) -> ValuesFn | None:
-        if self.source is None or self._plain:
+        if self.source is None or self._plain or (self._definitions and core is None):
             return None
         return values_function(self.source, core, self._repair, self._no_fire, after=after)
 
@@ -159,7 +169,7 @@ class Accelerator:
             self.values = None  # past a few hundred rules, one column through the kernel
             self._install()
             return
-        module = numba_module(self.source)
+        module = numba_module(self.source, self._definitions)
         self.point = self._point(module.core) or self.point
         self.values = self._values(module.core) or self.values
         self.kernel = module.kernel

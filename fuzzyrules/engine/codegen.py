@@ -32,7 +32,7 @@ from .scalar_forms import (
 if TYPE_CHECKING:
     from ..rule_base import RuleBase
 
-__all__ = ["Output", "Source", "Unsupported", "degrees", "generate", "source"]
+__all__ = ["Output", "Source", "Unsupported", "compiled_degrees", "degrees", "generate", "source"]
 
 _LARGEST = sys.float_info.max  # finite bounds of an `outside allow` input: NaN and inf fail
 
@@ -220,6 +220,13 @@ def degrees(rb: RuleBase) -> tuple[list[str], list[str]]:
     each rule's degree (a local or ``1.0``); raises `Unsupported` as `generate` does."""
     builder, found = _degrees(rb)
     return builder.lines, found
+
+
+def compiled_degrees(rb: RuleBase) -> tuple[list[str], list[str], list[tuple[int, str]]]:
+    """`degrees`, and the lines of those statements numba compiles otherwise
+    (`Source.compiled_lines`)."""
+    builder, found = _degrees(rb)
+    return builder.lines, found, builder.compiled
 
 
 def _degrees(rb: RuleBase) -> tuple[_Builder, list[str]]:

@@ -88,9 +88,11 @@ def numba_version() -> str:
     return importlib.metadata.version("numba")
 
 
-def numba_module(source: Source) -> ModuleType:
-    """The numba-compiled ``core`` and ``kernel`` of ``source``, from the disk cache if there."""
-    return _numba(source.module(_NUMBA_HEADER))
+def numba_module(source: Source, definitions: str = "") -> ModuleType:
+    """The numba-compiled ``core`` and ``kernel`` of ``source``, from the disk cache if there;
+    ``definitions``: module text the body reads (a Mamdani output's arrays and loops)."""
+    return _numba(source.module(f"{_NUMBA_HEADER}\n{definitions}" if definitions
+                                else _NUMBA_HEADER))
 
 
 def table_module() -> ModuleType:

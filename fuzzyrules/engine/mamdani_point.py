@@ -29,13 +29,14 @@ from .compiled import PointFn, point_function
 from .consequents import Consequents
 from .mamdani import MamdaniOutput
 from .membership import FloatArray
+from .operators import CONJUNCTIONS
 from .scalar_forms import hedge_form, literal
 
 if TYPE_CHECKING:
     from .. import model as m
     from ..rule_base import RuleBase
 
-__all__ = ["Solo", "centroid_lines", "mamdani_point"]
+__all__ = ["Overlap", "Solo", "centroid_lines", "mamdani_point"]
 
 
 def mamdani_point(rb: RuleBase, consequents: Consequents, names: tuple[str, ...],
@@ -136,10 +137,13 @@ def centroid_lines(k: int, output: MamdaniOutput, variable: m.OutputVariable,
     shared = count > 1
     if shared.any():
         terms = [t for t in strength if positive[t, shared].any()]
-        calls[f"overlap{k}"] = _overlap(output, table[terms][:, shared], output.x[shared])
-        lines.append(f"a{k}, q{k} = overlap{k}({''.join(f'{strength[t]}, ' for t in terms)})")
-        areas.append(f"a{k}")
-        moments.append(f"q{k}")
+        calls[f"overlap{k}"] = Overlap(table[terms][:, shared], output.x[shared],
+                                        variable.implication)
+        # not a{k}: the batch kernel's input arrays are a0..
+        lines.append(f"area{k}, moment{k} = overlap{k}("
+                     f"{''.join(f'{strength[t]}, ' for t in terms)})")
+        areas.append(f"area{k}")
+        moments.append(f"moment{k}")
     lines += [f"n{k} = {' + '.join(moments) or '0.0'}", f"d{k} = {' + '.join(areas) or '0.0'}"]
     return lines
 
@@ -164,14 +168,17 @@ def _strengths(k: int, output: MamdaniOutput, found: list[str]
     return lines, merged
 
 
-def _overlap(output: MamdaniOutput, table: FloatArray, x: FloatArray
-             ) -> Callable[..., tuple[float, float]]:
+@dataclass(frozen=True)
+class Overlap:
     """The area and moment of the aggregated set over the grid points where terms overlap,
-    from those terms' strengths (the rows of ``table``)."""
-    implication = output.implication
+    from those terms' strengths (the rows of ``table``, sampled at ``x``); ``implication``
+    names the norm, for code generated from it (`mamdani_kernel`)."""
 
-    def overlap(*strengths: float) -> tuple[float, float]:
-        mu = np.max(implication(np.array(strengths)[:, None], table), axis=0, initial=0.0)
-        return float(mu.sum()), float(mu @ x)
+    table: FloatArray
+    x: FloatArray
+    implication: str
 
-    return overlap
+    def __call__(self, *strengths: float) -> tuple[float, float]:
+        implied = CONJUNCTIONS[self.implication].apply(np.array(strengths)[:, None], self.table)
+        mu = np.max(implied, axis=0, initial=0.0)
+        return float(mu.sum()), float(mu @ self.x)

@@ -223,14 +223,26 @@ def test_a_backend_is_chosen_by_name_and_numba_refuses_what_it_cannot_compile() 
             rb.compile(backend="numba")
 
 
-def test_a_mamdani_base_runs_on_numpy_and_numba_says_why_not() -> None:
-    rb = fuzzyrules.loads("input x on [0, 1]:\n    low = triangle(0, 0, 1)\n"
-                          "output y on [0, 1] : centroid:\n    small = triangle(0, 0, 1)\n"
-                          "if x is low then y is small\n")
-    assert rb.compile().backend == "numpy"
+def test_a_mamdani_centroid_runs_on_numba_and_numba_says_why_not_for_other_outputs() -> None:
+    text = ("input x on [0, 1]:\n    low = triangle(0, 0, 1)\n"
+            "output y on [0, 1] : {}, resolution 10:\n    small = triangle(0, 0, 1)\n"
+            "if x is low then y is small\n")
+    rb = fuzzyrules.loads(text.format("centroid"))
+    assert rb.compile().backend == "numpy"  # auto starts on numpy
+    # at x = 0 the set is 1 - y on the midpoints (i + 0.5) / 10: sum(1 - y) = 5 and
+    # sum(y (1 - y)) = 5 - (10 / 3 - 1 / 120), so the centroid is 1 / 3 + 1 / 600
+    expected = 1.0 / 3.0 + 1.0 / 600.0
+    for backend in ["numpy", "numba"] if HAS_NUMBA else ["numpy"]:
+        engine = rb.compile(backend=backend)
+        assert engine.backend == backend
+        assert engine.evaluate(x=0.0)["y"] == pytest.approx(expected, rel=1e-14)
+        assert engine.evaluate(x=np.zeros(3))["y"] == pytest.approx([expected] * 3, rel=1e-14)
+    bisector = fuzzyrules.loads(text.format("bisector"))
     if HAS_NUMBA:
-        with pytest.raises(BackendError, match=r"Mamdani outputs \(y\)"):
-            rb.compile(backend="numba")
+        with pytest.raises(BackendError, match=r"a Mamdani output \(y\) other than a centroid "
+                           r"of min or product implication under max aggregation \(here "
+                           r"bisector of min under max\), which only the numpy backend"):
+            bisector.compile(backend="numba")
     with pytest.raises(Unsupported, match=r"Mamdani outputs \(y\)"):
         build_tables(rb, Consequents(rb), None)  # type: ignore[arg-type]
 
