@@ -9,6 +9,13 @@ monotonic) from one (points, terms, resolution) array. Points go through in sub-
 keep those arrays near `CELLS` floats, so memory stays bounded whatever the resolution.
 One point (`MamdaniOutput.point`, the scalar path of `mamdani_point`) takes the same steps on
 the table's rows directly, with no block.
+
+The common output, a centroid under ``max`` of ``min`` or ``product`` implication, needs no
+(points, resolution) set at all (`Closed`): where one term alone is positive, its implied
+set's area and moment are closed forms of its strength (`Solo`), and only the grid points
+where terms overlap are sampled (`Overlap`). The batch, the scalar path and the numba kernel
+(`mamdani_kernel`) all take these forms; the sums are the grid's in another order, so they
+agree with the sampled set's centroid to rounding (1e-12 of the range).
 """
 
 from __future__ import annotations
@@ -29,7 +36,7 @@ from .operators import CONJUNCTIONS, DISJUNCTIONS, NormFn, apply_hedges
 if TYPE_CHECKING:
     from ..rule_base import RuleBase
 
-__all__ = ["CELLS", "Conclusion", "MamdaniOutput"]
+__all__ = ["CELLS", "Closed", "Conclusion", "MamdaniOutput", "Overlap", "Solo"]
 
 CELLS = 1 << 18  # floats per temporary array of a sub-block (2 MiB)
 QUIET = frozenset({"min", "product", "max", "probsum", "bounded_sum", "unbounded_sum"})
@@ -43,6 +50,122 @@ class Conclusion:
     weight: float
     hedges: tuple[str, ...]
     term: int  # row of the output's table
+
+
+@dataclass(frozen=True)
+class Solo:
+    """The grid points where one term alone is positive, for its implied set's area and
+    moment as closed forms of the strength ``g``. Under ``min``: the points are sorted by the
+    term's value ``v``; the ``j`` below ``g`` (``searchsorted`` in ``values``) give ``v``, the
+    others ``g``, so area = below[j] + g * (count - j) and moment = below_moment[j] + g *
+    above_x[j] (prefix sums of v and v x, suffix sums of x). Under ``product``: g * area and
+    g * moment."""
+
+    values: FloatArray
+    below: FloatArray
+    below_moment: FloatArray
+    above_x: FloatArray
+    area: float
+    moment: float
+
+    @classmethod
+    def of(cls, v: FloatArray, x: FloatArray) -> Solo:
+        order = np.argsort(v, kind="stable")
+        v, x = v[order], x[order]
+        zero = np.zeros(1)
+        return cls(v, np.concatenate([zero, np.cumsum(v)]),
+                   np.concatenate([zero, np.cumsum(v * x)]),
+                   np.concatenate([np.cumsum(x[::-1])[::-1], zero]),
+                   float(v.sum()), float(v @ x))
+
+    def sums(self, g: FloatArray, product: bool) -> tuple[FloatArray, FloatArray]:
+        """The area and moment of the implied set at each strength of ``g`` (points,)."""
+        if product:
+            return g * self.area, g * self.moment
+        j = np.searchsorted(self.values, g)
+        return self.below[j] + g * (self.values.size - j), self.below_moment[j] + g * \
+            self.above_x[j]
+
+
+@dataclass(frozen=True)
+class Overlap:
+    """The area and moment of the aggregated set over the grid points where terms overlap,
+    from those terms' strengths (the rows of ``table``, sampled at ``x``); ``implication``
+    names the norm, for code generated from it (`mamdani_kernel`)."""
+
+    table: FloatArray
+    x: FloatArray
+    implication: str
+
+    def __call__(self, *strengths: float) -> tuple[float, float]:
+        implied = CONJUNCTIONS[self.implication].apply(np.array(strengths)[:, None], self.table)
+        mu = np.max(implied, axis=0, initial=0.0)
+        return float(mu.sum()), float(mu @ self.x)
+
+    def sums(self, w: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Both sums at each point of ``w`` (terms, points), in sub-blocks of `CELLS`."""
+        n = w.shape[1]
+        area, moment = np.empty(n), np.empty(n)
+        step = max(1, CELLS // self.table.size)
+        implication = CONJUNCTIONS[self.implication].apply
+        for start in range(0, n, step):
+            part = w[:, start:start + step]
+            implied = implication(part.T[:, :, None], self.table[None, :, :])
+            mu = np.max(implied, axis=1, initial=0.0)
+            area[start:start + step] = mu.sum(axis=1)
+            moment[start:start + step] = mu @ self.x
+        return area, moment
+
+
+@dataclass(frozen=True)
+class Closed:
+    """A centroid under ``max`` of ``min`` or ``product`` implication as closed forms: each
+    concluded term's `Solo` (by table row, in the order the conclusions first name them) and
+    the `Overlap` of the ``shared`` rows where terms overlap."""
+
+    solos: tuple[tuple[int, Solo], ...]
+    shared: tuple[int, ...]
+    overlap: Overlap | None
+    implication: str
+
+    @classmethod
+    def of(cls, output: MamdaniOutput, variable: m.OutputVariable) -> Closed | None:
+        """None for other outputs, no conclusions, or a table with a value not finite."""
+        table = output.table
+        if (variable.defuzzifier != "centroid" or variable.aggregate != "max"
+                or variable.implication not in ("min", "product") or not output.conclusions
+                or not np.isfinite(table).all()):
+            return None
+        terms = list(dict.fromkeys(c.term for c in output.conclusions))
+        concluded = np.zeros(len(table), dtype=bool)
+        concluded[terms] = True
+        positive = (table > 0.0) & concluded[:, None]
+        count = positive.sum(axis=0)
+        solos = []
+        for t in terms:
+            alone = positive[t] & (count == 1)
+            if alone.any():
+                solos.append((t, Solo.of(table[t, alone], output.x[alone])))
+        shared = count > 1
+        rows = tuple(t for t in terms if positive[t, shared].any())
+        overlap = Overlap(table[list(rows)][:, shared], output.x[shared],
+                          variable.implication) if rows else None
+        return cls(tuple(solos), rows, overlap, variable.implication)
+
+    def evaluate(self, merged: FloatArray) -> FloatArray:
+        """The centroid at each point from each term's largest strength (terms, points); NaN
+        where the area is 0 (no rule fired)."""
+        product = self.implication == "product"
+        area, moment = np.zeros(merged.shape[1]), np.zeros(merged.shape[1])
+        for t, solo in self.solos:
+            a, q = solo.sums(merged[t], product)
+            area += a
+            moment += q
+        if self.overlap is not None:
+            a, q = self.overlap.sums(merged[list(self.shared)])
+            area += a
+            moment += q
+        return np.divide(moment, area, out=np.full(area.shape, np.nan), where=area > 0.0)
 
 
 class MamdaniOutput:
@@ -69,6 +192,7 @@ class MamdaniOutput:
                                                                  output.points)
         # norms whose numpy forms never warn on degrees in [0, 1]: a point needs no errstate
         self.quiet = output.implication in QUIET and output.aggregate in QUIET
+        self.closed = Closed.of(self, output)
 
     def point(self, degrees: Sequence[float]) -> float:
         """`evaluate` at one point, from its rules' degrees as floats, with no blocks: the
@@ -111,6 +235,8 @@ class MamdaniOutput:
         w = self.strengths(degrees)
         if self.grouped:
             w = self._merged(w)
+        if self.closed is not None:
+            return self.closed.evaluate(w)
         step = max(1, CELLS // (self.x.size * (len(w) if self.grouped else 1)))
         out = np.empty(n)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):

@@ -18,7 +18,8 @@ import numpy as np
 
 from .codegen import Output, Source, Unsupported, compiled_degrees, source
 from .consequents import Consequents
-from .mamdani_point import Overlap, centroid_lines
+from .mamdani import Overlap
+from .mamdani_point import centroid_lines
 from .membership import FloatArray
 
 if TYPE_CHECKING:
@@ -68,7 +69,7 @@ def mamdani_source(rb: RuleBase, consequents: Consequents) -> tuple[Source, str]
         if not o.mamdani.conclusions:  # no rule concludes it: it never fires
             body += [f"n{k} = 0.0", f"d{k} = 0.0"]
             continue
-        lines = centroid_lines(k, o.mamdani, variable, found, calls)
+        lines = centroid_lines(k, o.mamdani, found, calls)
         if lines is None:
             raise Unsupported(f"a Mamdani output ({o.name}) other than a centroid of min or "
                               f"product implication under max aggregation (here "

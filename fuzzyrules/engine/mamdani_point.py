@@ -8,10 +8,10 @@ whatever the generated code cannot decide (bad input, no rule fired without a de
 the general path, which raises its own error.
 
 The common output, a centroid of terms implied by ``min`` or ``product`` and aggregated by
-``max``, is generated in full (`centroid_lines`): where a single term is positive on the
-grid, its implied set's area and moment are closed forms of the term's strength (`Solo`), and
-only the grid points where terms overlap are sampled per call. The sums are the batch's sums
-in another order, so the value agrees with the batch's to rounding (1e-12 of the range).
+``max``, is generated in full (`centroid_lines`) from the batch's own closed forms
+(`mamdani.Closed`): where a single term is positive on the grid, its implied set's area and
+moment are closed forms of the term's strength, and only the grid points where terms overlap
+are sampled per call. The value agrees with the batch's to rounding (1e-12 of the range).
 """
 
 from __future__ import annotations
@@ -19,24 +19,18 @@ from __future__ import annotations
 import bisect
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
-
-import numpy as np
 
 from .codegen import Output, Unsupported, degrees, source
 from .compiled import PointFn, point_function
 from .consequents import Consequents
 from .mamdani import MamdaniOutput
-from .membership import FloatArray
-from .operators import CONJUNCTIONS
 from .scalar_forms import hedge_form, literal
 
 if TYPE_CHECKING:
-    from .. import model as m
     from ..rule_base import RuleBase
 
-__all__ = ["Overlap", "Solo", "centroid_lines", "mamdani_point"]
+__all__ = ["centroid_lines", "mamdani_point"]
 
 
 def mamdani_point(rb: RuleBase, consequents: Consequents, names: tuple[str, ...],
@@ -54,7 +48,7 @@ def mamdani_point(rb: RuleBase, consequents: Consequents, names: tuple[str, ...]
     calls: dict[str, Any] = {"bisect": bisect.bisect_left}
     for k, o in enumerate(plans):
         assert o.mamdani is not None
-        lines = centroid_lines(k, o.mamdani, rb.output(o.name), found, calls)
+        lines = centroid_lines(k, o.mamdani, found, calls)
         if lines is None:  # the general point of the output's grid, from a tuple of degrees
             body += [f"n{k}, d{k} = output{k}(({''.join(f'{w}, ' for w in found)}))"]
             calls[f"output{k}"] = _finish(o.mamdani)
@@ -75,73 +69,32 @@ def _finish(output: MamdaniOutput) -> Callable[[Sequence[float]], tuple[float, f
     return finish
 
 
-@dataclass(frozen=True)
-class Solo:
-    """The grid points where one term alone is positive, for its implied set's area and
-    moment as closed forms of the strength ``g``. Under ``min``: the points are sorted by the
-    term's value ``v``; the ``j`` below ``g`` (``bisect`` in ``values``) give ``v``, the others
-    ``g``, so
-    area = below[j] + g * (count - j) and moment = below_moment[j] + g * above_x[j] (prefix
-    sums of v and v x, suffix sums of x). Under ``product``: g * area and g * moment."""
-
-    values: list[float]
-    below: list[float]
-    below_moment: list[float]
-    above_x: list[float]
-    area: float
-    moment: float
-
-    @classmethod
-    def of(cls, v: FloatArray, x: FloatArray) -> Solo:
-        order = np.argsort(v, kind="stable")
-        v, x = v[order], x[order]
-        zero = np.zeros(1)
-        return cls(v.tolist(), np.concatenate([zero, np.cumsum(v)]).tolist(),
-                   np.concatenate([zero, np.cumsum(v * x)]).tolist(),
-                   np.concatenate([np.cumsum(x[::-1])[::-1], zero]).tolist(),
-                   float(v.sum()), float(v @ x))
-
-
-def centroid_lines(k: int, output: MamdaniOutput, variable: m.OutputVariable,
-                   found: list[str], calls: dict[str, Any]) -> list[str] | None:
+def centroid_lines(k: int, output: MamdaniOutput, found: list[str],
+                   calls: dict[str, Any]) -> list[str] | None:
     """Statements setting n{k}, d{k} to output ``k``'s moment and area at one point, from the
-    rules' degrees ``found``, adding the constants they read to ``calls``; None for outputs
-    other than a centroid of ``min`` or ``product`` implication under ``max``, and for
-    tables with a value that is not finite."""
-    table = output.table
-    if (variable.defuzzifier != "centroid" or variable.aggregate != "max"
-            or variable.implication not in ("min", "product") or not output.conclusions
-            or not np.isfinite(table).all()):
+    rules' degrees ``found``, adding the constants they read to ``calls``; None where the
+    output has no closed forms (`MamdaniOutput.closed`)."""
+    closed = output.closed
+    if closed is None:
         return None
     lines, strength = _strengths(k, output, found)
-    concluded = np.zeros(len(table), dtype=bool)
-    concluded[list(strength)] = True
-    positive = (table > 0.0) & concluded[:, None]
-    count = positive.sum(axis=0)
     areas, moments = [], []
-    for t, g in strength.items():
-        alone = positive[t] & (count == 1)
-        if not alone.any():
-            continue
-        solo = Solo.of(table[t, alone], output.x[alone])
-        name = f"{k}_{t}"
-        if variable.implication == "product":
+    for t, solo in closed.solos:
+        g, name = strength[t], f"{k}_{t}"
+        if closed.implication == "product":
             areas.append(f"{g} * {literal(solo.area)}")
             moments.append(f"{g} * {literal(solo.moment)}")
             continue
-        calls.update({f"V{name}": solo.values, f"B{name}": solo.below,
-                      f"M{name}": solo.below_moment, f"X{name}": solo.above_x})
+        calls.update({f"V{name}": solo.values.tolist(), f"B{name}": solo.below.tolist(),
+                      f"M{name}": solo.below_moment.tolist(), f"X{name}": solo.above_x.tolist()})
         lines.append(f"j{name} = bisect(V{name}, {g})")
-        areas.append(f"(B{name}[j{name}] + {g} * ({int(alone.sum())} - j{name}))")
+        areas.append(f"(B{name}[j{name}] + {g} * ({solo.values.size} - j{name}))")
         moments.append(f"(M{name}[j{name}] + {g} * X{name}[j{name}])")
-    shared = count > 1
-    if shared.any():
-        terms = [t for t in strength if positive[t, shared].any()]
-        calls[f"overlap{k}"] = Overlap(table[terms][:, shared], output.x[shared],
-                                        variable.implication)
+    if closed.overlap is not None:
+        calls[f"overlap{k}"] = closed.overlap
         # not a{k}: the batch kernel's input arrays are a0..
         lines.append(f"area{k}, moment{k} = overlap{k}("
-                     f"{''.join(f'{strength[t]}, ' for t in terms)})")
+                     f"{''.join(f'{strength[t]}, ' for t in closed.shared)})")
         areas.append(f"area{k}")
         moments.append(f"moment{k}")
     lines += [f"n{k} = {' + '.join(moments) or '0.0'}", f"d{k} = {' + '.join(areas) or '0.0'}"]
@@ -166,19 +119,3 @@ def _strengths(k: int, output: MamdaniOutput, found: list[str]
         lines.append(f"g{k}_{i} = ({w} if {w} > {before} else {before})")
         merged[c.term] = f"g{k}_{i}"
     return lines, merged
-
-
-@dataclass(frozen=True)
-class Overlap:
-    """The area and moment of the aggregated set over the grid points where terms overlap,
-    from those terms' strengths (the rows of ``table``, sampled at ``x``); ``implication``
-    names the norm, for code generated from it (`mamdani_kernel`)."""
-
-    table: FloatArray
-    x: FloatArray
-    implication: str
-
-    def __call__(self, *strengths: float) -> tuple[float, float]:
-        implied = CONJUNCTIONS[self.implication].apply(np.array(strengths)[:, None], self.table)
-        mu = np.max(implied, axis=0, initial=0.0)
-        return float(mu.sum()), float(mu @ self.x)

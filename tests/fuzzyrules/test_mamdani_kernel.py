@@ -1,5 +1,7 @@
-"""The numba kernel of Mamdani rule bases gives the numpy path's numbers and errors.
+"""The batch forms of Mamdani centroids: numba's kernel and numpy's closed forms.
 
+Both give the sampled set's centroid: numpy's closed forms (`mamdani.Closed`) against the
+(points, resolution) grid they replace, numba's kernel against numpy, with numpy's errors.
 Equality is to 1e-12 of the output's range, the conformance set's measure; the systems are
 `test_mamdani_point`'s, so every defuzzifier, aggregation and implication is drawn, and what
 the kernel does not compile must be refused by name.
@@ -19,6 +21,7 @@ import fuzzyrules
 from fuzzyrules import InputError
 from fuzzyrules.engine import backend as backend_module
 from fuzzyrules.engine.backend import BackendError
+from fuzzyrules.engine.mamdani import Closed
 from tests.fuzzyrules.test_mamdani_point import mamdani_systems
 
 pytestmark = pytest.mark.skipif(importlib.util.find_spec("numba") is None,
@@ -27,8 +30,10 @@ pytestmark = pytest.mark.skipif(importlib.util.find_spec("numba") is None,
 POINTS = st.lists(st.tuples(st.floats(-0.2, 1.2), st.floats(0, 1)), min_size=1, max_size=40)
 
 
-def _agree(rb: fuzzyrules.RuleBase, points: list[tuple[float, float]]) -> None:
-    compiled = rb.compile(backend="numba", threads=1)
+def _agree(rb: fuzzyrules.RuleBase, points: list[tuple[float, float]],
+           compiled: fuzzyrules.Engine | None = None) -> None:
+    """``compiled`` (the numba backend) and the numpy backend give the same numbers."""
+    compiled = compiled or rb.compile(backend="numba", threads=1)
     numpy_engine = rb.compile(backend="numpy")
     batch = {"u": np.array([u for u, _ in points]), "v": np.array([v for _, v in points])}
     got, want = compiled.evaluate(**batch), numpy_engine.evaluate(**batch)
@@ -40,6 +45,20 @@ def _agree(rb: fuzzyrules.RuleBase, points: list[tuple[float, float]]) -> None:
         np.testing.assert_allclose(got[out.name], want[out.name], rtol=0, atol=scale,
                                    equal_nan=True, err_msg=out.name)
         assert got_one[out.name] == pytest.approx(want_one[out.name], abs=scale, nan_ok=True)
+
+
+@settings(max_examples=30, deadline=None)
+@given(mamdani_systems(centroid_of_max=True), POINTS)
+def test_closed_forms_agree_with_the_sampled_grid(text: str,
+                                                  points: list[tuple[float, float]]) -> None:
+    rb = fuzzyrules.loads(text)
+    closed = rb.compile(backend="numpy")
+    assert all(o.mamdani is None or o.mamdani.closed is not None or not o.mamdani.conclusions
+               for o in closed._consequents.outputs)
+    with pytest.MonkeyPatch.context() as patch:  # every output on the (points, grid) path
+        patch.setattr(Closed, "of", classmethod(lambda cls, *args: None))
+        grid = rb.compile(backend="numpy")
+    _agree(rb, points, grid)
 
 
 @settings(max_examples=20, deadline=None)
