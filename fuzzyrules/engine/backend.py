@@ -101,7 +101,7 @@ class Accelerator:
             self.source = generate(rb, consequents)
         except Unsupported as e:
             refusal = e
-            if any(o.mamdani for o in consequents.outputs):
+            if backend != "numpy" and any(o.mamdani for o in consequents.outputs):
                 try:
                     self.source, self._definitions = mamdani_source(rb, consequents)
                 except Unsupported as why:
