@@ -39,6 +39,8 @@ if TYPE_CHECKING:
 __all__ = ["CELLS", "Closed", "Conclusion", "MamdaniOutput", "Overlap", "Solo"]
 
 CELLS = 1 << 18  # floats per temporary array of a sub-block (2 MiB)
+# `Overlap`'s implications, written in place
+_UFUNCS: dict[str, np.ufunc] = {"min": np.minimum, "product": np.multiply}
 QUIET = frozenset({"min", "product", "max", "probsum", "bounded_sum", "unbounded_sum"})
 
 
@@ -103,17 +105,23 @@ class Overlap:
         return float(mu.sum()), float(mu @ self.x)
 
     def sums(self, w: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """Both sums at each point of ``w`` (terms, points), in sub-blocks of `CELLS`."""
+        """Both sums at each point of ``w`` (terms, points): the aggregated set folded term
+        by term into one (points, grid) buffer of at most `CELLS` floats, the same maxima as
+        numpy's over a (points, terms, grid) array without it."""
         n = w.shape[1]
         area, moment = np.empty(n), np.empty(n)
-        step = max(1, CELLS // self.table.size)
-        implication = CONJUNCTIONS[self.implication].apply
+        step = max(1, min(n, CELLS // self.x.size))
+        implication = _UFUNCS[self.implication]
+        mu, implied = np.empty((step, self.x.size)), np.empty((step, self.x.size))
         for start in range(0, n, step):
             part = w[:, start:start + step]
-            implied = implication(part.T[:, :, None], self.table[None, :, :])
-            mu = np.max(implied, axis=1, initial=0.0)
-            area[start:start + step] = mu.sum(axis=1)
-            moment[start:start + step] = mu @ self.x
+            size = part.shape[1]
+            into, each = mu[:size], implied[:size]
+            into.fill(0.0)  # numpy's ``initial``
+            for row, g in zip(self.table, part, strict=True):
+                np.maximum(into, implication(g[:, None], row[None, :], out=each), out=into)
+            area[start:start + step] = into.sum(axis=1)
+            moment[start:start + step] = into @ self.x
         return area, moment
 
 
