@@ -23,6 +23,7 @@ from .mamdani_point import centroid_lines
 from .membership import FloatArray
 
 if TYPE_CHECKING:
+    from .. import model as m
     from ..rule_base import RuleBase
 
 __all__ = ["MAMDANI_RULES", "mamdani_source"]
@@ -55,7 +56,7 @@ def mamdani_source(rb: RuleBase, consequents: Consequents) -> tuple[Source, str]
     plans = consequents.outputs
     others = [o.name for o in plans if o.mamdani is None]
     if others:
-        raise Unsupported(f"Mamdani outputs beside other outputs ({', '.join(others)})")
+        raise Unsupported(f"Mamdani outputs beside weighted outputs ({', '.join(others)})")
     held = [o.name for o in plans if o.hold]
     if held:
         raise Unsupported(f"held Mamdani outputs ({', '.join(held)})")
@@ -71,13 +72,19 @@ def mamdani_source(rb: RuleBase, consequents: Consequents) -> tuple[Source, str]
             continue
         lines = centroid_lines(k, o.mamdani, found, calls)
         if lines is None:
-            raise Unsupported(f"a Mamdani output ({o.name}) other than a centroid of min or "
-                              f"product implication under max aggregation (here "
-                              f"{variable.defuzzifier} of {variable.implication} under "
-                              f"{variable.aggregate})")
+            raise Unsupported(_why(o.name, variable))
         body += lines
     outputs = [Output(o.name, True, o.default, o.clip) for o in plans]  # value = n / d
     return source(rb, body, outputs, None, compiled), definitions(calls)
+
+
+def _why(name: str, variable: m.OutputVariable) -> str:
+    """What the kernel does not compile about a Mamdani output without closed forms."""
+    form = (variable.defuzzifier, variable.implication, variable.aggregate)
+    if form[0] == "centroid" and form[1] in _IMPLIED and form[2] == "max":
+        return f"a Mamdani output ({name}) with a term that is not finite on its grid"
+    return (f"a Mamdani output ({name}) other than a centroid of min or product implication "
+            f"under max aggregation (here {form[0]} of {form[1]} under {form[2]})")
 
 
 def definitions(calls: dict[str, Any]) -> str:

@@ -117,3 +117,17 @@ def test_auto_switches_a_mamdani_rule_base_to_numba_after_enough_points() -> Non
     np.testing.assert_allclose(engine.evaluate(x=x)["y"], first, rtol=0, atol=1e-12)
     # at x = 0 only small fires: on 100 midpoints the set is 1 - y, centroid 1/3 + 1/60000
     assert engine.evaluate(x=0.0)["y"] == pytest.approx(1 / 3 + 1 / 60000, rel=1e-13)
+
+
+@pytest.mark.parametrize(("output", "refusal"), [
+    ("output y on [0, 1] : centroid, hold:\n    small = triangle(0, 0, 1)\n",
+     r"held Mamdani outputs \(y\)"),
+    ("output y on [0, 1] : centroid:\n    small = triangle(0, 0, 1)\n"
+     "output w : weighted_average, default 0\n", r"Mamdani outputs beside weighted outputs \(w\)"),
+])
+def test_numba_refuses_held_and_mixed_mamdani_rule_bases_by_name(output: str,
+                                                                 refusal: str) -> None:
+    rb = fuzzyrules.loads(f"input x on [0, 1]:\n    low = triangle(0, 0, 1)\n{output}"
+                          "if x is low then y is small\n")
+    with pytest.raises(BackendError, match=f"cannot compile this rule base: it uses {refusal}"):
+        rb.compile(backend="numba")
