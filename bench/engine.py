@@ -291,7 +291,8 @@ def _shape_row(name: str, rb: fuzzyrules.RuleBase, rng: np.random.Generator, sca
                rep: int, clock: Callable[[], float]) -> float:
     """Print one shape's row; return the numba backend's µs per scalar call. Past
     `backend.NUMBA_RULES` the numba backend runs the table-driven kernel; where numba refuses
-    the rule base (Mamdani outputs) its columns say "-" and the ratios are numpy's."""
+    the rule base (a Mamdani output other than a centroid under max) its columns say "-" and
+    the ratios are numpy's."""
     try:
         engines = {"numpy": rb.compile(backend="numpy"),
                    "numba": rb.compile(backend="numba", threads=1)}
