@@ -156,8 +156,8 @@ class Closed:
                 solos.append((t, Solo.of(table[t, alone], output.x[alone])))
         shared = count > 1
         rows = tuple(t for t in terms if positive[t, shared].any())
-        overlap = Overlap(table[list(rows)][:, shared], output.x[shared],
-                          variable.implication) if rows else None
+        overlap = Overlap(np.ascontiguousarray(table[list(rows)][:, shared]),  # rows, not
+                          output.x[shared], variable.implication) if rows else None  # columns
         return cls(tuple(solos), rows, overlap, variable.implication)
 
     def evaluate(self, merged: FloatArray) -> FloatArray:
