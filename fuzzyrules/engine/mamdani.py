@@ -156,8 +156,9 @@ class Closed:
                 solos.append((t, Solo.of(table[t, alone], output.x[alone])))
         shared = count > 1
         rows = tuple(t for t in terms if positive[t, shared].any())
-        overlap = Overlap(np.ascontiguousarray(table[list(rows)][:, shared]),  # rows, not
-                          output.x[shared], variable.implication) if rows else None  # columns
+        # a column mask gives a Fortran-ordered array; the loops read it row by row
+        overlap = Overlap(np.ascontiguousarray(table[list(rows)][:, shared]), output.x[shared],
+                          variable.implication) if rows else None
         return cls(tuple(solos), rows, overlap, variable.implication)
 
     def evaluate(self, merged: FloatArray) -> FloatArray:
