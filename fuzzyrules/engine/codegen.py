@@ -12,7 +12,6 @@ let the numpy path raise the exact error. What the forms cannot express raises `
 
 from __future__ import annotations
 
-import math
 import sys
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -27,12 +26,13 @@ from .scalar_forms import (
     hedge_form,
     literal,
     membership_form,
+    plateau_form,
 )
 
 if TYPE_CHECKING:
     from ..rule_base import RuleBase
 
-__all__ = ["Output", "Source", "Unsupported", "compiled_degrees", "degrees", "generate", "source"]
+__all__ = ["Output", "Source", "Unsupported", "degrees", "generate", "source"]
 
 _LARGEST = sys.float_info.max  # finite bounds of an `outside allow` input: NaN and inf fail
 
@@ -155,15 +155,9 @@ class _Builder:
             raise Unsupported(f"the {term.family} family")
         known = form in self.named
         local = self.fresh("m", form)
-        if not known and term.family in ("triangle", "trapezoid"):
-            corners = (term.params if term.family == "trapezoid"
-                       else (term.params[0], term.params[1], term.params[1], term.params[2]))
-            low, rise_end, fall_start, high = corners
-            if math.isfinite(low) and math.isfinite(high) and low < rise_end \
-                    and fall_start < high:
-                args = ", ".join(literal(v) for v in (*corners, rise_end - low,
-                                                      high - fall_start))
-                self.compiled.append((len(self.lines) - 1, f"{local} = plateau({x}, {args})"))
+        compiled = None if known else plateau_form(term.family, x, term.params)
+        if compiled is not None:
+            self.compiled.append((len(self.lines) - 1, f"{local} = {compiled}"))
         return local
 
     def hedged(self, degree: str, hedges: tuple[str, ...]) -> str:
@@ -215,16 +209,10 @@ def require_simple(rb: RuleBase, consequents: Consequents) -> None:
         raise Unsupported("hedged, aggregated, held or nonlinear consequents")
 
 
-def degrees(rb: RuleBase) -> tuple[list[str], list[str]]:
-    """Statements computing every rule's antecedent degree from x0.., and the expression of
-    each rule's degree (a local or ``1.0``); raises `Unsupported` as `generate` does."""
-    builder, found = _degrees(rb)
-    return builder.lines, found
-
-
-def compiled_degrees(rb: RuleBase) -> tuple[list[str], list[str], list[tuple[int, str]]]:
-    """`degrees`, and the lines of those statements numba compiles otherwise
-    (`Source.compiled_lines`)."""
+def degrees(rb: RuleBase) -> tuple[list[str], list[str], list[tuple[int, str]]]:
+    """Statements computing every rule's antecedent degree from x0.., the expression of each
+    rule's degree (a local or ``1.0``), and the lines of those statements numba compiles
+    otherwise (`Source.compiled_lines`); raises `Unsupported` as `generate` does."""
     builder, found = _degrees(rb)
     return builder.lines, found, builder.compiled
 

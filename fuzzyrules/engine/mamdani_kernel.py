@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .codegen import Output, Source, Unsupported, compiled_degrees, source
+from .codegen import Output, Source, Unsupported, degrees, source
 from .consequents import Consequents
 from .mamdani import Overlap
 from .mamdani_point import centroid_lines
@@ -62,7 +62,7 @@ def mamdani_source(rb: RuleBase, consequents: Consequents) -> tuple[Source, str]
         raise Unsupported(f"held Mamdani outputs ({', '.join(held)})")
     if len(rb.rules) > MAMDANI_RULES:
         raise Unsupported(f"a Mamdani rule base of more than {MAMDANI_RULES} rules")
-    body, found, compiled = compiled_degrees(rb)
+    body, found, compiled = degrees(rb)
     calls: dict[str, Any] = {}
     for k, o in enumerate(plans):
         assert o.mamdani is not None

@@ -42,7 +42,7 @@ def mamdani_point(rb: RuleBase, consequents: Consequents, names: tuple[str, ...]
     if not plans or any(o.mamdani is None or o.hold for o in plans):
         return None
     try:
-        body, found = degrees(rb)
+        body, found, _ = degrees(rb)
     except Unsupported:
         return None
     calls: dict[str, Any] = {"bisect": bisect.bisect_left}

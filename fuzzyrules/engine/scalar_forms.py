@@ -15,7 +15,7 @@ from collections.abc import Callable, Sequence
 from .operators import hedge
 
 __all__ = ["CONJUNCTION_FORMS", "DISJUNCTION_FORMS", "HEDGE_FORMS", "difference", "gaussian_form",
-           "hedge_form", "literal", "membership_form"]
+           "hedge_form", "literal", "membership_form", "plateau_form"]
 
 
 def literal(v: float) -> str:
@@ -105,6 +105,19 @@ def membership_form(family: str, x: str, params: Sequence[float]) -> str | None:
     """The degree of term ``family(params)`` at the variable ``x``, or None if not compiled."""
     form = _FAMILIES.get(family)
     return None if form is None else form(x, params)
+
+
+def plateau_form(family: str, x: str, params: Sequence[float]) -> str | None:
+    """A triangle's or trapezoid's degree as a call of the numba module's ``plateau``
+    (`codegen._PLATEAU`), `_plateau`'s numbers without its branches; None for other terms,
+    and for corners beyond the universe or sides without a slope, which keep `_plateau`."""
+    if family not in ("triangle", "trapezoid"):
+        return None
+    a, b, c, d = params if family == "trapezoid" else (params[0], params[1], params[1],
+                                                       params[2])
+    if not (math.isfinite(a) and math.isfinite(d) and a < b and c < d):
+        return None
+    return f"plateau({x}, {', '.join(literal(v) for v in (a, b, c, d, b - a, d - c))})"
 
 
 # Hedges of a degree named {m}; norms of two degrees named {a} and {b} (names, so repeating
