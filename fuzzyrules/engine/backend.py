@@ -118,7 +118,6 @@ class Accelerator:
         self.point: PointFn | None = None
         # an engine with input arrays takes one point as a list of floats (`values_function`)
         self.values: ValuesFn | None = None
-        self._plain = plain
         self._attached: tuple[Any, Callable[..., Any]] | None = None
         self.unattached = True  # `attach` has not been called yet
         # with auto, the AUTO_POINTS-th scalar call switches (a Mamdani one: the next batch)
@@ -156,7 +155,8 @@ class Accelerator:
 
     def _values(self, core: Callable[..., Any] | None,
                 after: tuple[int, Callable[[], None]] | None = None) -> ValuesFn | None:
-        if self.source is None or self._plain or (self._definitions and core is None):
+        plain = self._names is not None  # plain inputs take `point`
+        if self.source is None or plain or (self._definitions and core is None):
             return None
         return values_function(self.source, core, self._repair, self._no_fire, after=after)
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, NoReturn, overload
+from typing import TYPE_CHECKING, Any, NoReturn, TypeVar, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -38,6 +38,7 @@ __all__ = ["Engine", "Explanation", "RuleActivation"]
 
 BLOCK = 2048  # points per block: keeps the (rules, points) strengths in cache
 _SCALAR_TYPES = (float, int, np.floating, np.integer)
+_T = TypeVar("_T")
 
 
 @dataclass(frozen=True)
@@ -140,12 +141,9 @@ class Engine:
         values = self._ordered(inputs)
         if self._simple and all(isinstance(v, _SCALAR_TYPES) for v in values):
             return self._evaluate_point([float(v) for v in values])
-        by_values = self._accelerator.values  # input arrays, each at its declared shape
-        flat = None if by_values is None else self._point_of(values)
-        if by_values is not None and flat is not None:
-            found = by_values(flat)
-            if found is not None:
-                return found
+        found = self._one_point(self._accelerator.values, values)  # arrays at their shapes
+        if found is not None:
+            return found
         buffer, shape = self._matrix(values)
         n = buffer.shape[1]
         compiled = self._accelerator.run(buffer)
@@ -174,6 +172,15 @@ class Engine:
             raise InputError("FR501", f"missing input{'s' if len(missing) > 1 else ''} "
                              f"{_names(missing)}")
         return [inputs[name] for name in self._inputs]
+
+    def _one_point(self, by_point: Callable[[list[float]], _T | None] | None,
+                   values: list[Any]) -> _T | None:
+        """``by_point`` of ``values`` taken as one point (`_point_of`), or None: no such
+        function, a batch, or a point it cannot decide."""
+        if by_point is None:
+            return None
+        flat = self._point_of(values)
+        return None if flat is None else by_point(flat)
 
     def _point_of(self, values: list[Any]) -> list[float] | None:
         """One point's scalar inputs as floats, an input array's cells row by row, when every
@@ -315,12 +322,9 @@ class Engine:
         What `explain` reports for people, as one array for programs.
         """
         values = self._ordered(inputs)
-        by_point = self._accelerator.activations
-        flat = None if by_point is None else self._point_of(values)
-        if by_point is not None and flat is not None:  # one point: no arrays until the last
-            found = by_point(flat)
-            if found is not None:
-                return np.array(found)
+        found = self._one_point(self._accelerator.activations, values)
+        if found is not None:  # one point: no arrays until the last
+            return np.array(found)
         buffer, shape = self._matrix(values)
         block = buffer[:len(self._scalars)]
         self._check(block, 0, shape)
