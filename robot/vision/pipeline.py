@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import functools
 import threading
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, TypeVar
 
@@ -270,18 +270,25 @@ class _Classifier:
 
 
 _SCRATCH = threading.local()
+_Buffers = TypeVar("_Buffers")
+
+
+def _kept(kind: str, shape: tuple[int, ...], make: Callable[[], _Buffers]) -> _Buffers:
+    """``make()``'s buffers for frames of ``shape``, kept per thread and ``kind``, one frame
+    size at a time: allocating a frame's fresh images (230 kB each for a 3-channel float
+    image at 160x120) costs the allocator more than the arithmetic on them, as their pages go
+    back to the system after every frame."""
+    buffers: dict[tuple[int, ...], _Buffers] = _SCRATCH.__dict__.setdefault(kind, {})
+    if shape not in buffers:
+        buffers.clear()
+        buffers[shape] = make()
+    return buffers[shape]
 
 
 def _scratch(shape: tuple[int, ...]) -> tuple[NDArray[np.float32], ...]:
-    """Three float32 images of ``shape``, kept per thread: allocating a frame's three fresh
-    3-channel float images (230 kB each at 160x120) costs the allocator more than the
-    classifier's arithmetic, as their pages go back to the system after every frame."""
-    buffers: dict[tuple[int, ...], tuple[NDArray[np.float32], ...]]
-    buffers = _SCRATCH.__dict__.setdefault("buffers", {})
-    if shape not in buffers:
-        buffers.clear()  # one frame size at a time
-        buffers[shape] = tuple(np.empty(shape, np.float32) for _ in range(3))
-    return buffers[shape]
+    """Three float32 images of ``shape`` for the classifier (`_kept`)."""
+    return _kept("classifier", shape, lambda: tuple(np.empty(shape, np.float32)
+                                                    for _ in range(3)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -318,13 +325,9 @@ _RGB_BITS = np.uint32(0xFFFFFF)
 
 
 def _table_scratch(shape: tuple[int, int]) -> tuple[ByteArray, NDArray[np.uint32]]:
-    """A (H, W, 4) uint8 image and a (H, W) uint32 index, kept per thread (`_scratch`)."""
-    buffers: dict[tuple[int, int], tuple[ByteArray, NDArray[np.uint32]]]
-    buffers = _SCRATCH.__dict__.setdefault("table", {})
-    if shape not in buffers:
-        buffers.clear()
-        buffers[shape] = (np.empty((*shape, 4), np.uint8), np.empty(shape, np.uint32))
-    return buffers[shape]
+    """A (H, W, 4) uint8 image and a (H, W) uint32 index for the colour table (`_kept`)."""
+    return _kept("table", shape, lambda: (np.empty((*shape, 4), np.uint8),
+                                          np.empty(shape, np.uint32)))
 
 
 @functools.lru_cache(maxsize=2)
